@@ -31,9 +31,11 @@ from webmbs.errors import (
 from webmbs.materials import MATERIALS, Material, material
 from webmbs.model.attitude import Attitude
 from webmbs.model.bodies import PointMass, RigidBody
+from webmbs.model.deployment import Reel, ReelDrum, TensionCommand, ViscousBrake
 from webmbs.model.events import Release
 from webmbs.model.mmet import MMET, ConstantTorque, MotorDrive
 from webmbs.model.network import PointMassNetwork
+from webmbs.model.profiles import ConstantRate, ExponentialLength, LengthFunction, QuinticLength
 from webmbs.model.system import TetherSystem
 from webmbs.model.tether import Tether
 from webmbs.motors import MOTORS, Motor, motor
@@ -54,10 +56,13 @@ __all__ = [
     "R_EARTH",
     "Attitude",
     "CentralBody",
+    "ConstantRate",
     "ConstantTorque",
     "DivergenceError",
     "Eclipse",
+    "ExponentialLength",
     "InputError",
+    "LengthFunction",
     "Material",
     "Motor",
     "MotorDrive",
@@ -65,6 +70,9 @@ __all__ = [
     "OsculatingElements",
     "PointMass",
     "PointMassNetwork",
+    "QuinticLength",
+    "Reel",
+    "ReelDrum",
     "Release",
     "Results",
     "RigidBody",
@@ -72,9 +80,11 @@ __all__ = [
     "Simulation",
     "SimulationError",
     "SolverSettings",
+    "TensionCommand",
     "Tether",
     "TetherSystem",
     "UnknownResultError",
+    "ViscousBrake",
     "WebmbsError",
     "default_solver",
     "elements_from_state",

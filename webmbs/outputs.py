@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from webmbs.frames import InertialFrame, OrbitalFrame, lvlh_basis
 from webmbs.model.attitude import angles_from_direction
-from webmbs.model.network import BREAK_PREFIX, PointMassNetwork
+from webmbs.model.network import BREAK_PREFIX, PointMassNetwork, segment_damping
 
 Entry = tuple[np.ndarray, str, str, tuple[str, ...]]
 
@@ -50,49 +51,105 @@ def anchor_states(
 
 
 def body_energy_and_momentum(
-    network: PointMassNetwork, bodies: Mapping[str, np.ndarray]
+    network: PointMassNetwork,
+    bodies: Mapping[str, np.ndarray],
+    masses: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Kinetic energy [J], gravitational energy [J] and angular momentum about the Earth's
-    centre [kg m^2/s] of the rigid bodies (inertial frame), per sample."""
+    centre [kg m^2/s] of the rigid bodies (inertial frame), per sample; ``masses`` [kg]
+    (nt, b) if they change (a reel on a body)."""
     if not network.bodies:
         return 0.0, 0.0, 0.0
-    m = np.array([b.mass for b in network.bodies])
+    m = np.array([b.mass for b in network.bodies]) if masses is None else masses
     inertia = np.array([b.inertia for b in network.bodies])  # (b, 3) principal
     r, v = bodies["position"], bodies["velocity"]
     omega = bodies["angular_velocity"]
     omega_body = np.einsum("tbji,tbj->tbi", bodies["rotation"], omega)
     spin = np.einsum("tbij,tbj->tbi", bodies["rotation"], inertia * omega_body)
-    kinetic = 0.5 * np.einsum("b,tbk,tbk->t", m, v, v) + 0.5 * np.einsum("tbk,tbk->t", omega, spin)
+    m = np.broadcast_to(m, r.shape[:-1])
+    kinetic = 0.5 * np.einsum("tb,tbk,tbk->t", m, v, v) + 0.5 * np.einsum("tbk,tbk->t", omega, spin)
     potential = -network.mu * np.sum(m / np.linalg.norm(r, axis=-1), axis=-1)
-    momentum = np.einsum("b,tbk->tk", m, np.cross(r, v)) + spin.sum(axis=1)
+    momentum = np.einsum("tb,tbk->tk", m, np.cross(r, v)) + spin.sum(axis=1)
     return kinetic, potential, momentum
 
 
+@dataclass(frozen=True)
+class SegmentLaw:
+    """Rest lengths [m], stiffness [N/m], damping [N s/m] and rest-length rates [m/s] of
+    every segment, each broadcastable to (nt, s): constant, or varying with the length
+    drives (reels)."""
+
+    rest_lengths: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    rest_rates: np.ndarray | float = 0.0
+
+    @classmethod
+    def of(
+        cls,
+        network: PointMassNetwork,
+        drive_lengths: Mapping[str, np.ndarray] | None = None,
+        drive_rates: Mapping[str, np.ndarray] | None = None,
+        masses: np.ndarray | None = None,
+        body_masses: np.ndarray | None = None,
+    ) -> SegmentLaw:
+        """The network's law; with drives, its chains' segments at the sampled free
+        lengths and rates [m], [m/s] (by drive name), damping from the sampled masses."""
+        if not network.drives or drive_lengths is None:
+            return cls(network.rest_lengths, network.stiffness, network.damping)
+        nt = len(next(iter(drive_lengths.values())))
+        shape = (nt, network.n_segments)
+        rest = np.broadcast_to(network.rest_lengths, shape).copy()
+        stiffness = np.broadcast_to(network.stiffness, shape).copy()
+        damping = np.broadcast_to(network.damping, shape).copy()
+        rest_rate = np.zeros(shape)
+        anchor_m = np.concatenate([masses, body_masses[:, network.attachment_body]], axis=1)
+        for drive in network.drives:
+            seg = list(drive.segments)
+            length = drive_lengths[drive.name]
+            rest[:, seg] = drive.rest_lengths(length)
+            stiffness[:, seg] = drive.stiffness(length)
+            rest_rate[:, seg] = (drive_rates[drive.name] / drive.n_segments)[:, None]
+            chain_m = anchor_m[:, list(drive.anchors)]
+            damping[:, seg] = segment_damping(
+                stiffness[:, seg], chain_m[:, :-1], chain_m[:, 1:], drive.damping_ratio
+            )
+        return cls(rest, stiffness, damping, rest_rate)
+
+
 def segment_state(
-    network: PointMassNetwork, r: np.ndarray, v: np.ndarray
+    network: PointMassNetwork, r: np.ndarray, v: np.ndarray, law: SegmentLaw | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Length [m], length rate [m/s] and tension [N] of every segment, shape (nt, s), from
     anchor positions ``r`` and velocities ``v`` (see :func:`anchor_states`)."""
+    law = law or SegmentLaw.of(network)
     i, j = network.segments[:, 0], network.segments[:, 1]
     d = r[..., j, :] - r[..., i, :]
     dd = v[..., j, :] - v[..., i, :]
     length = np.linalg.norm(d, axis=-1)
     rate = np.einsum("...k,...k->...", d, dd) / length
-    stretch = length - network.rest_lengths
-    pull = np.maximum(network.stiffness * stretch + network.damping * rate, 0.0)
+    stretch = length - law.rest_lengths
+    pull = np.maximum(law.stiffness * stretch + law.damping * (rate - law.rest_rates), 0.0)
     tension = np.where(stretch > 0.0, pull, 0.0)
     return length, rate, tension
 
 
 def energy_terms(
-    network: PointMassNetwork, r: np.ndarray, v: np.ndarray, length: np.ndarray
+    network: PointMassNetwork,
+    r: np.ndarray,
+    v: np.ndarray,
+    length: np.ndarray,
+    masses: np.ndarray | None = None,
+    law: SegmentLaw | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Kinetic, gravitational and elastic energy [J] at every sample."""
-    m = network.masses
-    kinetic = 0.5 * np.einsum("n,...nk,...nk->...", m, v, v)
+    """Kinetic, gravitational and elastic energy [J] at every sample (node ``masses``
+    [kg] (nt, n) if they change)."""
+    law = law or SegmentLaw.of(network)
+    m = np.broadcast_to(network.masses if masses is None else masses, r.shape[:-1])
+    kinetic = 0.5 * np.einsum("...n,...nk,...nk->...", m, v, v)
     potential = -network.mu * np.sum(m / np.linalg.norm(r, axis=-1), axis=-1)
-    stretch = np.maximum(length - network.rest_lengths, 0.0)
-    elastic = 0.5 * np.sum(network.stiffness * stretch**2, axis=-1)
+    stretch = np.maximum(length - law.rest_lengths, 0.0)
+    elastic = 0.5 * np.sum(law.stiffness * stretch**2, axis=-1)
     return kinetic, potential, elastic
 
 
@@ -169,6 +226,9 @@ def build_outputs(
     bodies: Mapping[str, np.ndarray] | None = None,
     torques: Mapping[str, np.ndarray] | None = None,
     cut_times: Mapping[str, float] | None = None,
+    drives: Mapping[str, Mapping[str, np.ndarray]] | None = None,
+    masses: np.ndarray | None = None,
+    body_masses: np.ndarray | None = None,
 ) -> Mapping[str, Entry]:
     """All standard series of a run.
 
@@ -188,19 +248,31 @@ def build_outputs(
         plane_basis: 3x3 basis (columns x, y, z) of the initial orbit plane, x toward the
             centre of mass at t = 0.
         theta0: argument of latitude of the centre of mass at t = 0 [rad].
+        drives: per length drive, its samples (``length``, ``rate``, ``acceleration``,
+            ``exit_tension``, ``reel_force``) from the engine.
+        masses, body_masses: node and body masses [kg] at every sample, (nt, n) and
+            (nt, b), when drives move mass; the network's otherwise.
     """
     bodies = bodies or {}
     torques = torques or {}
-    m = network.masses
-    body_m = np.array([b.mass for b in network.bodies])
-    total = network.total_mass
-    com = np.einsum("n,tnk->tk", m, r) / total
-    com_v = np.einsum("n,tnk->tk", m, v) / total
-    com_q = np.einsum("n,tnk->tk", m, q) / total
-    com_qd = np.einsum("n,tnk->tk", m, qd) / total
+    drives = drives or {}
+    nt = len(time)
+    m = np.broadcast_to(network.masses if masses is None else masses, (nt, network.n_nodes))
+    body_m = np.broadcast_to(
+        np.array([b.mass for b in network.bodies]) if body_masses is None else body_masses,
+        (nt, len(network.bodies)),
+    )
+    total = (m.sum(axis=1) + body_m.sum(axis=1))[:, None]
+    # the cable streaming past the nodes of a reeled chain moves faster than they do: the
+    # momentum (and the centre of mass's velocity) is the material's
+    v = v + _material_offsets(network, r, bodies, drives)
+    com = np.einsum("tn,tnk->tk", m, r) / total
+    com_v = np.einsum("tn,tnk->tk", m, v) / total
+    com_q = np.einsum("tn,tnk->tk", m, q) / total
+    com_qd = np.einsum("tn,tnk->tk", m, qd) / total
     if network.bodies:
-        com = com + np.einsum("b,tbk->tk", body_m, bodies["position"]) / total
-        com_v = com_v + np.einsum("b,tbk->tk", body_m, bodies["velocity"]) / total
+        com = com + np.einsum("tb,tbk->tk", body_m, bodies["position"]) / total
+        com_v = com_v + np.einsum("tb,tbk->tk", body_m, bodies["velocity"]) / total
         com_q, com_qd = com, com_v  # bodies need the inertial frame
     basis = lvlh_basis(com, com_v)
     radius = np.linalg.norm(com, axis=-1)
@@ -208,16 +280,23 @@ def build_outputs(
     in_plane = com @ plane_basis
     theta = theta0 + np.unwrap(np.arctan2(in_plane[:, 1], in_plane[:, 0]))
     anchor_q, anchor_qd = anchor_states(network, q, qd, bodies)
-    length, rate, tension = segment_state(network, anchor_q, anchor_qd)
+    law = SegmentLaw.of(
+        network,
+        {k: d["length"] for k, d in drives.items()},
+        {k: d["rate"] for k, d in drives.items()},
+        m,
+        body_m,
+    )
+    length, rate, tension = segment_state(network, anchor_q, anchor_qd, law)
     active = np.ones_like(tension, dtype=bool)
     for segments, t_cut in cut_segments(network, cut_times or {}):
         active[np.ix_(time >= t_cut - 1e-9, segments)] = False
     tension = np.where(active, tension, 0.0)
-    kinetic, potential, elastic = energy_terms(network, r, v, np.where(active, length, 0.0))
-    body_kinetic, body_potential, body_h = body_energy_and_momentum(network, bodies)
+    kinetic, potential, elastic = energy_terms(network, r, v, np.where(active, length, 0.0), m, law)
+    body_kinetic, body_potential, body_h = body_energy_and_momentum(network, bodies, body_m)
     kinetic = kinetic + body_kinetic
     potential = potential + body_potential
-    h = np.einsum("n,tnk->tk", m, np.cross(r, v)) + body_h
+    h = np.einsum("tn,tnk->tk", m, np.cross(r, v)) + body_h
     if "stator_rate" in torques:
         for k, tq in enumerate(network.torques):
             if tq.counter_inertia is None:
@@ -272,7 +351,7 @@ def build_outputs(
         ),
         "tension": (tension, "N", "tension of every segment", ("time", "segment")),
         "strain": (
-            length / network.rest_lengths - 1.0,
+            length / law.rest_lengths - 1.0,
             "-",
             "strain of every segment",
             ("time", "segment"),
@@ -356,12 +435,94 @@ def build_outputs(
             "rate of the counter-inertia (stator/outrigger) about the motor axis",
             ("time", "motor"),
         )
+    if network.drives:
+        entries.update(_drive_outputs(network, drives, m, body_m))
     for name, chain in network.chains.items():
         seg_of_chain = _chain_segments(network, chain)
         entries.update(
             tether_outputs(name, chain, rel_i, rel_vi, basis, frame_rate, length, seg_of_chain)
         )
     return entries
+
+
+def _material_offsets(
+    network: PointMassNetwork,
+    r: np.ndarray,
+    bodies: Mapping[str, np.ndarray],
+    drives: Mapping[str, Mapping[str, np.ndarray]],
+) -> np.ndarray:
+    """Material minus node velocity of every node [m/s] (nt, n, 3), inertial axes: the
+    cable streaming along reeled chains (zero elsewhere)."""
+    offsets = np.zeros_like(r)
+    if not network.drives:
+        return offsets
+    anchors, _ = anchor_states(network, r, np.zeros_like(r), bodies)
+    for drive in network.drives:
+        chain = np.asarray(drive.anchors)
+        offset = drive.material_offset(anchors[:, chain], drives[drive.name]["rate"])
+        is_node = chain < network.n_nodes
+        offsets[:, chain[is_node]] += offset[:, is_node]
+    return offsets
+
+
+def _drive_outputs(
+    network: PointMassNetwork,
+    drives: Mapping[str, Mapping[str, np.ndarray]],
+    masses: np.ndarray,
+    body_masses: np.ndarray,
+) -> dict[str, Entry]:
+    """Free length, its rates, reel force and stored length of every drive, and the mass
+    book (node masses, total mass)."""
+    out: dict[str, Entry] = {
+        "node_mass": (masses, "kg", "node masses as the reels set them", ("time", "node")),
+        "total_mass": (
+            masses.sum(axis=1) + body_masses.sum(axis=1),
+            "kg",
+            "total mass of nodes and bodies (reels included), read back from the engine",
+            ("time",),
+        ),
+    }
+    for drive in network.drives:
+        d = drives[drive.name]
+        suffix = "" if drive.name == "tether" else f"_{drive.name}"
+        out[f"free_length{suffix}"] = (
+            d["length"],
+            "m",
+            "free (deployed) tether length: the sum of the rest lengths",
+            ("time",),
+        )
+        out[f"free_length_rate{suffix}"] = (
+            d["rate"],
+            "m/s",
+            "payout rate (> 0 deploying, < 0 retrieving)",
+            ("time",),
+        )
+        out[f"free_length_acceleration{suffix}"] = (
+            d["acceleration"],
+            "m/s^2",
+            "payout acceleration",
+            ("time",),
+        )
+        out[f"stored_length{suffix}"] = (
+            drive.stored_length - d["length"],
+            "m",
+            "tether length still on the reel",
+            ("time",),
+        )
+        out[f"exit_tension{suffix}"] = (
+            d["exit_tension"],
+            "N",
+            "tension of the segment leaving the reel",
+            ("time",),
+        )
+        out[f"reel_force{suffix}"] = (
+            d["reel_force"],
+            "N",
+            "the reel's force on the tether: the brake or tension law's force, or for a "
+            "prescribed profile the exit tension the reel must hold",
+            ("time",),
+        )
+    return out
 
 
 def _chain_segments(network: PointMassNetwork, chain: np.ndarray) -> np.ndarray:

@@ -23,6 +23,7 @@ from webmbs.frames import FRAME_NAMES, InertialFrame, OrbitalFrame, lvlh_basis
 from webmbs.model.network import PointMassNetwork
 from webmbs.orbit import Orbit
 from webmbs.outputs import (
+    SegmentLaw,
     anchor_states,
     build_outputs,
     cut_segments,
@@ -141,7 +142,12 @@ class Simulation:
         duration = v.positive("duration", duration, "s")
         built = engine.build(self.network, self.frame)
         traj = engine.integrate(
-            built, self.solver, duration, self._monitor(), self.network.cuts, self._breaker()
+            built,
+            self.solver,
+            duration,
+            self._monitor(built),
+            self.network.cuts,
+            self._breaker(built),
         )
         results = self._results(traj)
         if not results.complete and raise_on_failure:
@@ -149,7 +155,16 @@ class Simulation:
             raise error(f"simulation {results.status}", partial=results)
         return results
 
-    def _monitor(self) -> engine.integrate.Monitor:
+    def _live_law(self, built: Any) -> Any:
+        """The segments' law now (rest lengths follow the length drives)."""
+        if not self.network.drives:
+            return SegmentLaw.of(self.network)
+        nodes, bodies = engine.current_masses(built, self.network)
+        lengths = {rt.drive.name: np.array([rt.length]) for rt in built.drives}
+        rates = {rt.drive.name: np.array([rt.rate]) for rt in built.drives}
+        return SegmentLaw.of(self.network, lengths, rates, nodes[None], bodies[None])
+
+    def _monitor(self, built: Any) -> engine.integrate.Monitor:
         net = self.network
         frame = self.frame
         limit = 1.0 + self.solver.max_strain
@@ -161,7 +176,8 @@ class Simulation:
         ) -> engine.Stop | None:
             if net.n_segments:
                 anchors, _ = anchor_states(net, q[None], qd[None], bodies)
-                ratio = np.linalg.norm(anchors[0, j] - anchors[0, i], axis=-1) / net.rest_lengths
+                rest = np.broadcast_to(self._live_law(built).rest_lengths, (1, net.n_segments))
+                ratio = np.linalg.norm(anchors[0, j] - anchors[0, i], axis=-1) / rest[0]
                 for segments, _ in cut_segments(net, cut_times):
                     ratio[segments] = 0.0  # a released or broken segment may part freely
                 worst = int(np.argmax(ratio))
@@ -181,7 +197,7 @@ class Simulation:
 
         return monitor
 
-    def _breaker(self) -> engine.integrate.Breaker | None:
+    def _breaker(self, built: Any) -> engine.integrate.Breaker | None:
         """Segments whose tension passed their breaking force (material strength times
         area) at a sample break there: they carry no load afterwards. None if no segment
         has a known strength."""
@@ -194,13 +210,28 @@ class Simulation:
             t: float, q: np.ndarray, qd: np.ndarray, bodies: dict, cut_times: dict
         ) -> list[int]:
             anchors, anchors_v = anchor_states(net, q[None], qd[None], bodies)
-            _, _, tension = segment_state(net, anchors, anchors_v)
+            _, _, tension = segment_state(net, anchors, anchors_v, self._live_law(built))
             over = np.isfinite(breaking) & (tension[0] > breaking)
             for segments, _ in cut_segments(net, cut_times):
                 over[segments] = False
             return [int(k) for k in np.nonzero(over)[0]]
 
         return breaker
+
+    def _com_offset(self, time: np.ndarray, entries: dict) -> tuple:
+        """The centre of mass's offset from the reference orbit (the two-body orbit of its
+        initial state) in that orbit's LVLH axes (radial, along-track, normal) [m]."""
+        ref_r, ref_v = self.model.orbit.state_at(time)
+        ref_r, ref_v = np.atleast_2d(ref_r), np.atleast_2d(ref_v)
+        basis = lvlh_basis(ref_r, ref_v)
+        offset = np.einsum("tki,tk->ti", basis, entries["com_position"][0] - ref_r)
+        return (
+            offset,
+            "m",
+            "centre of mass minus the two-body reference orbit of its initial state, in the "
+            "reference's LVLH axes (radial, along-track, normal)",
+            ("time", "xyz"),
+        )
 
     def _results(self, traj: engine.Trajectory) -> Results:
         r, vel = self.frame.to_inertial(traj.time, traj.positions, traj.velocities)
@@ -223,7 +254,11 @@ class Simulation:
             bodies=traj.bodies,
             torques=traj.torques,
             cut_times=traj.cut_times,
+            drives=traj.drives,
+            masses=traj.masses,
+            body_masses=traj.body_masses,
         )
+        entries = {**entries, "com_offset": self._com_offset(traj.time, entries)}
         extra = getattr(self.model, "extra_outputs", None)
         if extra is not None:
             entries = {**entries, **extra(self.network, traj.time, entries)}

@@ -31,8 +31,7 @@ while reeling in (c < 0): to first order the amplitude scales as ``1/l``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 
@@ -40,100 +39,15 @@ from webmbs import validators
 from webmbs.analytic._common import real_array, time_grid
 from webmbs.analytic.libration import angles_results_or_raise, solve_angles
 from webmbs.errors import InputError
+from webmbs.model.profiles import (  # noqa: F401  (re-exported: the reference's profiles)
+    ConstantRate,
+    ExponentialLength,
+    LengthFunction,
+    LengthProfile,
+    QuinticLength,
+    _plain,
+)
 from webmbs.results import Results
-
-
-class LengthProfile(Protocol):
-    """A prescribed tether length: ``length(t)`` [m], ``rate(t)`` [m/s] and
-    ``acceleration(t)`` [m/s^2], each accepting a float or an array of times [s]."""
-
-    def length(self, t: Any) -> Any: ...
-
-    def rate(self, t: Any) -> Any: ...
-
-    def acceleration(self, t: Any) -> Any: ...
-
-
-# Length profiles ----------------------------------------------------------------------------
-@dataclass(frozen=True)
-class QuinticLength:
-    """Length moving from ``length_start`` to ``length_end`` [m] between ``t_start`` and
-    ``t_end`` [s] along ``l_a + (l_b - l_a)(10 s^3 - 15 s^4 + 6 s^5)``, ``s`` the normalised
-    time: zero rate and acceleration at both ends, constant outside the interval. Monotone,
-    so it stays positive when both end lengths are."""
-
-    length_start: float
-    length_end: float
-    t_start: float
-    t_end: float
-
-    def __post_init__(self) -> None:
-        validators.positive("length_start", self.length_start, "m")
-        validators.positive("length_end", self.length_end, "m")
-        validators.real("t_start", self.t_start, "s")
-        validators.real("t_end", self.t_end, "s")
-        if self.t_end <= self.t_start:
-            raise InputError(
-                f"'t_end' must be > t_start = {self.t_start!r} [s] (got {self.t_end!r})"
-            )
-
-    def _s(self, t: Any) -> tuple[np.ndarray, float]:
-        duration = self.t_end - self.t_start
-        s = np.clip((real_array("t", t, "s") - self.t_start) / duration, 0.0, 1.0)
-        return s, duration
-
-    def length(self, t: Any) -> Any:
-        """Length [m] at ``t`` [s]."""
-        s, _ = self._s(t)
-        shape = s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
-        return _plain(self.length_start + (self.length_end - self.length_start) * shape)
-
-    def rate(self, t: Any) -> Any:
-        """Length rate [m/s] at ``t`` [s]."""
-        s, duration = self._s(t)
-        shape = 30.0 * s**2 * (1.0 - s) ** 2
-        return _plain((self.length_end - self.length_start) * shape / duration)
-
-    def acceleration(self, t: Any) -> Any:
-        """Length acceleration [m/s^2] at ``t`` [s]."""
-        s, duration = self._s(t)
-        shape = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s)
-        return _plain((self.length_end - self.length_start) * shape / duration**2)
-
-
-@dataclass(frozen=True)
-class ExponentialLength:
-    """``l = length0 exp(c n (t - t0))``: ``length0`` [m] at ``t0`` [s], dimensionless rate
-    ``c`` (``l' = c n l``; c > 0 deploys, c < 0 retrieves) at mean motion ``n`` [rad/s]."""
-
-    length0: float
-    c: float
-    n: float
-    t0: float = 0.0
-
-    def __post_init__(self) -> None:
-        validators.positive("length0", self.length0, "m")
-        validators.real("c", self.c)
-        validators.positive("n", self.n, "rad/s")
-        validators.real("t0", self.t0, "s")
-
-    def length(self, t: Any) -> Any:
-        """Length [m] at ``t`` [s]."""
-        tau = real_array("t", t, "s") - self.t0
-        return _plain(self.length0 * np.exp(self.c * self.n * tau))
-
-    def rate(self, t: Any) -> Any:
-        """Length rate ``c n l`` [m/s] at ``t`` [s]."""
-        return _plain(self.c * self.n * np.asarray(self.length(t)))
-
-    def acceleration(self, t: Any) -> Any:
-        """Length acceleration ``(c n)^2 l`` [m/s^2] at ``t`` [s]."""
-        return _plain((self.c * self.n) ** 2 * np.asarray(self.length(t)))
-
-
-def _plain(value: np.ndarray) -> float | np.ndarray:
-    """A Python float for a 0-d result, the array otherwise."""
-    return float(value) if np.ndim(value) == 0 else value
 
 
 # Closed forms -------------------------------------------------------------------------------

@@ -44,8 +44,20 @@ class BuiltSystem:
     body_nodes: list[int] = field(default_factory=list)  # rigid-body node of every body
     stator_nodes: list[int | None] = field(default_factory=list)  # 1-DOF node per torque
     torque_value: list[Any] = field(default_factory=list)  # per torque: state -> torque [N m]
-    # called with the start time of every step (motor torque holds, pending cuts)
+    # called with the start time of every step (motor torque holds, length drives); a hook
+    # that returns a sentence stops the run there
     pre_step_hooks: list[Any] = field(default_factory=list)
+    markers: list[int] = field(default_factory=list)  # position marker of every anchor
+    mass_objects: list[int] = field(default_factory=list)  # ObjectMassPoint of every node
+    body_objects: list[int] = field(default_factory=list)  # rigid-body object of every body
+    # gravity connector of every node, then of every body (empty in the Hill frame)
+    gravity_objects: list[int] = field(default_factory=list)
+    frame_object: int | None = None  # the ObjectGenericODE2 of the frame terms
+    frame: Any = None
+    network: Any = None  # the PointMassNetwork it was built from
+    drives: list[Any] = field(default_factory=list)  # engine.drives.DriveRuntime per drive
+    stop_reason: list[str] = field(default_factory=list)  # why a hook stopped the run
+    step_size: float = 0.0  # the integrator's step [s], set before the run
 
 
 def _tension_only_force(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
@@ -60,17 +72,15 @@ def _sparse(triplets: list[list[float]], size: int) -> Any:
     return mat
 
 
-def _add_frame_terms(
-    mbs: Any, nodes: list[int], masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame
-) -> None:
-    """Centrifugal + Coriolis (and, for Hill, the linear gravity field) as one ODE2 object.
+def frame_matrices(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> tuple:
+    """Stiffness, damping and load of the frame terms for node ``masses`` [kg].
 
     The object's law is M q'' + D q' + K q = f with q the nodes' *displacements* from their
-    reference coordinates, so the part of the load that depends on the reference
+    reference coordinates ``ref``, so the part of the load that depends on the reference
     coordinates goes into f.
     """
     n = frame.mean_motion
-    size = 3 * len(nodes)
+    size = 3 * len(masses)
     k_trip: list[list[float]] = []
     d_trip: list[list[float]] = []
     f = np.zeros(size)
@@ -87,13 +97,21 @@ def _add_frame_terms(
         if not frame.linear:
             f[b] += m * n * n * frame.radius  # the centrifugal load of the offset origin
         d_trip += [[b, b + 1, -2.0 * m * n], [b + 1, b, 2.0 * m * n]]  # Coriolis
-    mbs.AddObject(
+    return _sparse(k_trip, size), _sparse(d_trip, size), f.tolist()
+
+
+def _add_frame_terms(
+    mbs: Any, nodes: list[int], masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame
+) -> int:
+    """Centrifugal + Coriolis (and, for Hill, the linear gravity field) as one ODE2 object."""
+    stiffness, damping, load = frame_matrices(masses, ref, frame)
+    return mbs.AddObject(
         items.ObjectGenericODE2(
             nodeNumbers=nodes,
-            massMatrix=_sparse([], size),  # the mass is in the ObjectMassPoints
-            stiffnessMatrix=_sparse(k_trip, size),
-            dampingMatrix=_sparse(d_trip, size),
-            forceVector=f.tolist(),
+            massMatrix=_sparse([], 3 * len(nodes)),  # the mass is in the ObjectMassPoints
+            stiffnessMatrix=stiffness,
+            dampingMatrix=damping,
+            forceVector=load,
             visualization=items.VObjectGenericODE2(show=False),
         )
     )
@@ -220,10 +238,12 @@ def build(
     ``tension_only=False`` keeps Exudyn's linear spring law (segments also push); it exists
     only to measure the cost of the symbolic tension-only law (``webmbs bench``).
     """
+    from webmbs.engine import drives as drive_engine
+
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     q0, qd0 = frame.from_inertial(0.0, network.positions, network.velocities)
-    nodes, markers = [], []
+    nodes, markers, mass_objects = [], [], []
     for i in range(network.n_nodes):
         nd = mbs.AddNode(
             items.NodePoint(
@@ -232,11 +252,13 @@ def build(
                 visualization=items.VNodePoint(show=False),
             )
         )
-        mbs.AddObject(
-            items.ObjectMassPoint(
-                nodeNumber=nd,
-                mass=float(network.masses[i]),
-                visualization=items.VObjectMassPoint(show=False),
+        mass_objects.append(
+            mbs.AddObject(
+                items.ObjectMassPoint(
+                    nodeNumber=nd,
+                    mass=float(network.masses[i]),
+                    visualization=items.VObjectMassPoint(show=False),
+                )
             )
         )
         nodes.append(nd)
@@ -260,6 +282,7 @@ def build(
     ]
 
     linear = isinstance(frame, OrbitalFrame) and frame.linear
+    gravity_objects = []
     if not linear:
         centre = [-frame.radius, 0.0, 0.0] if isinstance(frame, OrbitalFrame) else [0.0] * 3
         earth = mbs.AddObject(
@@ -271,20 +294,36 @@ def build(
         attracted = list(zip(markers[: network.n_nodes], network.masses, strict=True))
         attracted += list(zip(body_markers, [b.mass for b in network.bodies], strict=True))
         for mk, mass in attracted:
-            mbs.AddObject(
-                items.ObjectConnectorGravity(
-                    markerNumbers=[earth_marker, mk],
-                    gravitationalConstant=network.mu,
-                    mass0=1.0,
-                    mass1=float(mass),
-                    visualization=items.VObjectConnectorGravity(show=False),
+            gravity_objects.append(
+                mbs.AddObject(
+                    items.ObjectConnectorGravity(
+                        markerNumbers=[earth_marker, mk],
+                        gravitationalConstant=network.mu,
+                        mass0=1.0,
+                        mass1=float(mass),
+                        visualization=items.VObjectConnectorGravity(show=False),
+                    )
                 )
             )
+    frame_object = None
     if isinstance(frame, OrbitalFrame):
-        _add_frame_terms(mbs, nodes, network.masses, q0, frame)
+        frame_object = _add_frame_terms(mbs, nodes, network.masses, q0, frame)
 
     built = BuiltSystem(
-        sc, mbs, nodes, [], np.zeros((0, 3), dtype=np.int64), q0, body_nodes=body_nodes
+        sc,
+        mbs,
+        nodes,
+        [],
+        np.zeros((0, 3), dtype=np.int64),
+        q0,
+        body_nodes=body_nodes,
+        markers=markers,
+        mass_objects=mass_objects,
+        body_objects=body_objects,
+        gravity_objects=gravity_objects,
+        frame_object=frame_object,
+        frame=frame,
+        network=network,
     )
     _add_torques(mbs, network, body_objects, body_nodes, built)
     springs = built.springs
@@ -302,16 +341,25 @@ def build(
                 )
             )
         )
+    drive_segments = {k for drive in network.drives for k in drive.segments}
+    runtimes = [drive_engine.add_drive(built, network, drive) for drive in network.drives]
     mbs.Assemble()
     keep = []
-    for c in springs if tension_only else []:
+    for k, c in enumerate(springs if tension_only else []):
+        if k in drive_segments:
+            continue
         fn = CreateSymbolicUserFunction(mbs, _tension_only_force, "springForceUserFunction", c)
         keep.append(fn)
         mbs.SetObjectParameter(c, "springForceUserFunction", fn)
+    for runtime in runtimes:
+        keep += runtime.install_laws()
     if keep:
         mbs.Assemble()
     built.ode2_index = np.array(
         [mbs.systemData.GetNodeLTGODE2(nd) for nd in nodes], dtype=np.int64
     ).reshape(-1, 3)
     built.keep_alive = keep
+    built.drives = runtimes
+    if runtimes:
+        built.pre_step_hooks.append(drive_engine.drive_hook(built, network))
     return built

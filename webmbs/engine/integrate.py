@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from webmbs.engine import drives as drive_engine
 from webmbs.engine._exudyn import exu
 from webmbs.engine.builder import BuiltSystem
 from webmbs.model.network import BREAK_PREFIX
@@ -57,6 +58,11 @@ class Trajectory:
             (nt, b, 3, 3) body-to-frame, ``angular_velocity`` (nt, b, 3) in frame axes.
         torques: per motor, ``torque`` [N m] and ``stator_rate`` [rad/s], shape (nt, k).
         cut_times: time [s] of every segment cut that happened, by name.
+        drives: per length drive (by name), ``length`` [m], ``rate`` [m/s],
+            ``acceleration`` [m/s^2], ``exit_tension`` [N] and ``reel_force`` [N], (nt,).
+        masses: node masses [kg] read back from Exudyn at every sample, (nt, n) (only
+            with drives; constant otherwise).
+        body_masses: rigid-body masses [kg] at every sample, (nt, b) (only with drives).
     """
 
     time: np.ndarray
@@ -70,10 +76,17 @@ class Trajectory:
     bodies: dict[str, np.ndarray] = field(default_factory=dict)
     torques: dict[str, np.ndarray] = field(default_factory=dict)
     cut_times: dict[str, float] = field(default_factory=dict)
+    drives: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
+    masses: np.ndarray | None = None
+    body_masses: np.ndarray | None = None
 
 
 def _settings(
-    solver: SolverSettings, end_time: float, n_steps: int, has_stator: bool = False
+    solver: SolverSettings,
+    end_time: float,
+    n_steps: int,
+    has_stator: bool = False,
+    varying_mass: bool = False,
 ) -> exu.SimulationSettings:
     s = exu.SimulationSettings()
     ti = s.timeIntegration
@@ -85,6 +98,8 @@ def _settings(
     # per-body inversion skips the mass of ObjectGenericODE2 (the motor stator node)
     ti.explicit.computeMassMatrixInversePerBody = not has_stator
     ti.newton.useModifiedNewton = True
+    # length drives change node masses between steps; Exudyn must rebuild its mass matrix
+    ti.reuseConstantMassMatrix = not varying_mass
     ti.newton.relativeTolerance = solver.newton_relative_tolerance
     ti.newton.absoluteTolerance = solver.newton_absolute_tolerance
     ti.generalizedAlpha.spectralRadius = solver.spectral_radius
@@ -129,8 +144,9 @@ def _cut_hook(built: BuiltSystem, cuts, step: float, cut_times: dict[str, float]
 
 
 def _install_pre_step(built: BuiltSystem, cuts, step: float) -> dict[str, float]:
-    """One Exudyn pre-step function running the motor holds and the cut checks, with the
-    time at the start of the step (Exudyn passes the end); none when nothing needs it."""
+    """One Exudyn pre-step function running the hooks (motor holds, length drives) and the
+    cut checks, with the time at the start of the step (Exudyn passes the end); none when
+    nothing needs it. A hook that returns a sentence stops the run before the step."""
     cut_times: dict[str, float] = {}
     holds = list(built.pre_step_hooks)
     cut_hook = _cut_hook(built, cuts, step, cut_times) if cuts else None
@@ -142,7 +158,10 @@ def _install_pre_step(built: BuiltSystem, cuts, step: float) -> dict[str, float]
     def pre_step(mbs_, t_end: float) -> bool:
         t = t_end - step
         for hold in holds:
-            hold(t)
+            reason = hold(t)
+            if reason:
+                built.stop_reason.append(reason)
+                return False
         if state["cut_hook"] is not None and state["cut_hook"](t):
             state["cut_hook"] = None
             if not holds:
@@ -168,7 +187,14 @@ def integrate(
     # chunk ends: every output interval, and the last one at the final step
     ends = [*range(per_chunk, n_steps, per_chunk), n_steps]
     end_time = n_steps * h
-    settings = _settings(solver, end_time, n_steps, any(n is not None for n in built.stator_nodes))
+    settings = _settings(
+        solver,
+        end_time,
+        n_steps,
+        any(n is not None for n in built.stator_nodes),
+        varying_mass=bool(built.drives),
+    )
+    built.step_size = h
     mbs = built.mbs
     idx = built.ode2_index
     ref = built.reference
@@ -181,6 +207,8 @@ def integrate(
         "angular_velocity": [],
     }
     torque_samples: dict[str, list[np.ndarray]] = {"torque": [], "stator_rate": []}
+    drive_samples: dict[str, list] = {rt.drive.name: [] for rt in built.drives}
+    mass_samples: list[tuple[np.ndarray, np.ndarray]] = []
 
     def sample(t: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         q = np.asarray(mbs.systemData.GetODE2Coordinates())
@@ -213,6 +241,14 @@ def integrate(
                     ]
                 )
             )
+        if built.drives:
+            anchors_r, anchors_v = drive_engine.anchor_kinematics(built, built.network)
+            for rt in built.drives:
+                chain = list(rt.drive.anchors)
+                drive_samples[rt.drive.name].append(
+                    rt.sample(t, anchors_r[chain], anchors_v[chain])
+                )
+            mass_samples.append(drive_engine.engine_masses(built))
         return ref + q[idx], qd[idx]
 
     if solver.method == "RK44":
@@ -242,6 +278,15 @@ def integrate(
             else:
                 reason = "the solver did not converge"
             steps += int(engine.it.currentStepIndex)
+            if built.stop_reason:  # a hook stopped the run before its next step
+                t_stop = float(engine.it.currentTime)
+                if t_stop > times[-1]:
+                    p, vv = sample(t_stop)
+                    times.append(t_stop)
+                    pos.append(p)
+                    vel.append(vv)
+                status = f"stopped at t = {t_stop:.6g} s: {built.stop_reason[0]}"
+                break
             if not ok:
                 status = f"stopped at t = {times[-1]:.6g} s: {reason}"
                 break
@@ -282,4 +327,13 @@ def integrate(
         bodies={k: np.array(v[:n_good]) for k, v in body_samples.items() if v},
         torques={k: np.array(v[:n_good]) for k, v in torque_samples.items() if v},
         cut_times=dict(cut_times),
+        drives={
+            name: {
+                key: np.array([getattr(s, key) for s in samples[:n_good]])
+                for key in ("length", "rate", "acceleration", "exit_tension", "reel_force")
+            }
+            for name, samples in drive_samples.items()
+        },
+        masses=np.array([m for m, _ in mass_samples[:n_good]]) if mass_samples else None,
+        body_masses=np.array([b for _, b in mass_samples[:n_good]]) if mass_samples else None,
     )

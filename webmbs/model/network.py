@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -115,6 +116,119 @@ class SegmentCut:
             raise InputError(f"cut {self.name!r}: 'segments' must name at least one segment")
 
 
+class ReelLaw(Protocol):
+    """A reel with inertia whose free length is a state: ``effective_mass`` [kg] (drum
+    inertia over radius squared) and ``force(t, length, rate, tension) -> [N]``, the
+    reel's force on the tether (resisting payout when > 0)."""
+
+    effective_mass: float
+
+    def force(self, t: float, length: float, rate: float, tension: float) -> float: ...
+
+
+@dataclass(frozen=True)
+class LengthDrive:
+    """A chain of segments whose free length changes during the run (deployment/retrieval).
+
+    The chain runs from the reel's anchor (``anchors[0]``, a node or an attachment point on
+    a body) to the tip; its ``len(segments)`` segments share the free length ``l(t)``
+    equally (rest-length scaling): segment k has rest length ``l/N + gaps[k]`` and
+    stiffness ``(E A N / l)(1 + gaps[k] N / l)``. Tether mass moves between the reel and
+    the chain as ``l`` changes: node masses are linear in ``l`` with slope ``mass_slope``
+    per anchor [kg/m] (interior ``lambda/N``, tip ``lambda/2N``, reel ``lambda/2N - lambda``),
+    so the total is constant.
+
+    Attributes:
+        name: label (prefix of the result series).
+        anchors: anchor indices from the reel to the tip, ``len(segments) + 1``.
+        segments: segment indices from the reel outward.
+        gaps: fixed extra rest length of every segment (e.g. a hub radius) [m].
+        mass_per_length: linear density [kg/m].
+        axial_stiffness: E A [N].
+        damping_ratio: axial damping ratio of every segment [-].
+        stored_length: the whole cable, free plus on the reel [m].
+        initial_length: free length at t = 0 [m].
+        initial_rate: free-length rate at t = 0 [m/s].
+        min_length: the run stops if the free length would fall below this [m]; the time
+            step is chosen for the stiffest state, at this length.
+        profile: the prescribed length (``length(t)``, ``rate(t)``, ``acceleration(t)``), or
+        reel: a reel law with inertia (length as a state); exactly one of the two.
+    """
+
+    name: str
+    anchors: tuple[int, ...]
+    segments: tuple[int, ...]
+    gaps: tuple[float, ...]
+    mass_per_length: float
+    axial_stiffness: float
+    damping_ratio: float
+    stored_length: float
+    initial_length: float
+    initial_rate: float
+    min_length: float
+    profile: Any = None
+    reel: ReelLaw | None = None
+
+    def __post_init__(self) -> None:
+        if (self.profile is None) == (self.reel is None):
+            raise InputError(
+                f"drive {self.name!r}: give exactly one of 'profile' or 'reel' "
+                f"(got profile={self.profile!r}, reel={self.reel!r})"
+            )
+        if len(self.anchors) != len(self.segments) + 1 or len(self.gaps) != len(self.segments):
+            raise InputError(
+                f"drive {self.name!r}: 'anchors' must have len(segments) + 1 entries and "
+                f"'gaps' len(segments) (got {len(self.anchors)}, {len(self.gaps)} for "
+                f"{len(self.segments)} segments)"
+            )
+        if not 0.0 < self.min_length <= self.initial_length <= self.stored_length:
+            raise InputError(
+                f"drive {self.name!r}: need 0 < min_length <= initial_length <= "
+                f"stored_length [m] (got {self.min_length!r}, {self.initial_length!r}, "
+                f"{self.stored_length!r})"
+            )
+
+    @property
+    def n_segments(self) -> int:
+        return len(self.segments)
+
+    def mass_slope(self) -> np.ndarray:
+        """d(mass)/d(free length) of every chain anchor, reel first [kg/m]."""
+        lam, n = self.mass_per_length, self.n_segments
+        slope = np.full(n + 1, lam / n)
+        slope[0] = 0.5 * lam / n - lam
+        slope[-1] = 0.5 * lam / n
+        return slope
+
+    def rest_lengths(self, length: float | np.ndarray) -> np.ndarray:
+        """Rest length of every segment at free length ``length`` [m], shape (..., N)."""
+        seg = np.asarray(length, dtype=float)[..., None] / self.n_segments
+        return seg + np.asarray(self.gaps)
+
+    def tangents(self, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Segment directions (..., N, 3) and node tangents (..., N + 1, 3) [-] of the chain
+        at anchor positions ``r`` (..., N + 1, 3): a node's tangent bisects its segments."""
+        e = np.diff(r, axis=-2)
+        e = e / np.linalg.norm(e, axis=-1, keepdims=True)
+        u = np.concatenate([e[..., :1, :], e[..., :-1, :] + e[..., 1:, :], e[..., -1:, :]], -2)
+        return e, u / np.linalg.norm(u, axis=-1, keepdims=True)
+
+    def material_offset(self, r: np.ndarray, rate: float | np.ndarray) -> np.ndarray:
+        """Velocity of the cable streaming past every chain anchor minus the anchor's own,
+        ``(1 - i/N) l' u_i`` [m/s], (..., N + 1, 3); zero at the reel, whose stored cable
+        moves with it. ``r``: anchor positions (..., N + 1, 3) [m]; ``rate``: l' [m/s]."""
+        n = self.n_segments
+        _, u = self.tangents(r)
+        fraction = 1.0 - np.arange(n + 1) / n
+        fraction[0] = 0.0
+        return np.asarray(rate, dtype=float)[..., None, None] * fraction[:, None] * u
+
+    def stiffness(self, length: float | np.ndarray) -> np.ndarray:
+        """Spring constant of every segment at free length ``length`` [N/m], (..., N)."""
+        seg = np.asarray(length, dtype=float)[..., None] / self.n_segments
+        return self.axial_stiffness / seg * (1.0 + np.asarray(self.gaps) / seg)
+
+
 @dataclass(frozen=True)
 class PointMassNetwork:
     """Point masses joined by tension-only spring-damper segments, in inertial coordinates.
@@ -137,6 +251,7 @@ class PointMassNetwork:
         attachment_body: the body of every attachment point, shape (a,).
         torques: torques on bodies (motors).
         cuts: segment cuts during the run (payload releases).
+        drives: chains whose free length changes during the run (reels).
 
     Segments join *anchors*: index ``i < n_nodes`` is node i, ``n_nodes + k`` is
     attachment point k.
@@ -159,6 +274,7 @@ class PointMassNetwork:
     attachment_body: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     torques: tuple[BodyTorque, ...] = ()
     cuts: tuple[SegmentCut, ...] = ()
+    drives: tuple[LengthDrive, ...] = ()
 
     def __post_init__(self) -> None:
         n = len(self.masses)
@@ -202,6 +318,14 @@ class PointMassNetwork:
         for cut in self.cuts:
             if min(cut.segments) < 0 or max(cut.segments) >= len(self.segments):
                 raise InputError(f"cut {cut.name!r} must name segments 0..{len(self.segments) - 1}")
+        for drive in self.drives:
+            if not isinstance(drive, LengthDrive):
+                raise InputError(f"'drives' must hold LengthDrive records (got {drive!r})")
+            for a, b, k in zip(drive.anchors, drive.anchors[1:], drive.segments, strict=False):
+                if not 0 <= k < s or {int(a), int(b)} != {int(x) for x in self.segments[k]}:
+                    raise InputError(
+                        f"drive {drive.name!r}: segment {k} must join anchors {a} and {b}"
+                    )
         for tq in self.torques:
             if not 0 <= tq.body < len(self.bodies):
                 raise InputError(f"torque {tq.name!r} must act on a body of the network")
@@ -253,14 +377,22 @@ class PointMassNetwork:
         """An upper bound of the highest axial frequency [rad/s] (Gershgorin on M^-1 K).
 
         For a uniform chain this tends to the exact 2 sqrt(k/m); for a two-mass dumbbell it
-        is at most sqrt(2) times the exact sqrt(k (1/m1 + 1/m2)).
+        is at most sqrt(2) times the exact sqrt(k (1/m1 + 1/m2)). Chains of length drives
+        count at their shortest free length (stiffest segments, lightest nodes).
         """
         if self.n_segments == 0:
             return 0.0
+        stiffness = self.stiffness.copy()
+        masses = self.anchor_masses()
+        for drive in self.drives:  # the stiffest state: the shortest free length
+            stiffness[list(drive.segments)] = drive.stiffness(drive.min_length)
+            masses[list(drive.anchors)] += drive.mass_slope() * (
+                drive.min_length - drive.initial_length
+            )
         load = np.zeros(self.n_anchors)
-        np.add.at(load, self.segments[:, 0], self.stiffness)
-        np.add.at(load, self.segments[:, 1], self.stiffness)
-        return float(np.sqrt(np.max(2.0 * load / self.anchor_masses())))
+        np.add.at(load, self.segments[:, 0], stiffness)
+        np.add.at(load, self.segments[:, 1], stiffness)
+        return float(np.sqrt(np.max(2.0 * load / masses)))
 
 
 def lumped_chain_masses(

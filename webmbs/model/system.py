@@ -15,8 +15,14 @@ import numpy as np
 from webmbs.errors import InputError
 from webmbs.model.attitude import Attitude, LineStart, line_offsets
 from webmbs.model.bodies import PointMass
+from webmbs.model.deployment import Reel
 from webmbs.model.events import Release, release_cut
-from webmbs.model.network import PointMassNetwork, lumped_chain_masses, segment_damping
+from webmbs.model.network import (
+    LengthDrive,
+    PointMassNetwork,
+    lumped_chain_masses,
+    segment_damping,
+)
 from webmbs.model.tether import Tether
 from webmbs.orbit import Orbit
 
@@ -32,6 +38,10 @@ class TetherSystem:
         end_b: the body at its end.
         attitude: initial direction (psi, alpha) from end A to end B and its rates.
         releases: payload releases during the run (``Release("end_b", time=...)``).
+        reel: a reel on end A that pays the tether out or reels it in
+            (:class:`~webmbs.model.deployment.Reel`); the tether's ``length`` is then the
+            whole cable and ``reel.initial_length`` the free part at t = 0, the rest being
+            stored on end A.
     """
 
     orbit: Orbit
@@ -40,8 +50,13 @@ class TetherSystem:
     end_b: PointMass
     attitude: Attitude = field(default_factory=Attitude)
     releases: tuple[Release, ...] = ()
+    reel: Reel | None = None
 
     def __post_init__(self) -> None:
+        if self.reel is not None:
+            if not isinstance(self.reel, Reel):
+                raise InputError(f"'reel' must be a Reel or None (got {type(self.reel).__name__})")
+            self.reel.check_against(self.tether.length)
         object.__setattr__(self, "releases", tuple(self.releases))
         for r in self.releases:
             if not isinstance(r, Release) or r.end not in ("end_a", "end_b"):
@@ -65,11 +80,21 @@ class TetherSystem:
         """End masses plus tether mass [kg]."""
         return self.end_a.mass + self.end_b.mass + self.tether.mass
 
+    @property
+    def free_length(self) -> float:
+        """Free (deployed) tether length at t = 0 [m]."""
+        return self.tether.length if self.reel is None else self.reel.initial_length
+
     def node_masses(self) -> np.ndarray:
-        """Lumped node masses from end A to end B [kg]."""
+        """Lumped node masses from end A to end B at t = 0 [kg] (the cable stored on a reel
+        rides on end A)."""
         t = self.tether
+        stored = t.mass_per_length * (t.length - self.free_length)
         return lumped_chain_masses(
-            t.n_segments, t.mass_per_length * t.segment_length, self.end_a.mass, self.end_b.mass
+            t.n_segments,
+            t.mass_per_length * self.free_length / t.n_segments,
+            self.end_a.mass + stored,
+            self.end_b.mass,
         )
 
     def network(self) -> PointMassNetwork:
@@ -77,12 +102,18 @@ class TetherSystem:
         t = self.tether
         masses = self.node_masses()
         n_seg = t.n_segments
-        rest = np.full(n_seg, t.segment_length)
-        k = np.full(n_seg, t.segment_stiffness)
+        free = self.free_length
+        rest = np.full(n_seg, free / n_seg)
+        k = np.full(n_seg, t.axial_stiffness * n_seg / free)
         line = LineStart.of(self.orbit, self.attitude)
         s, _ = line_offsets(masses, rest, k, line.axial_rate_sq)
-        positions = line.com_position + np.outer(s, line.basis @ line.direction)
+        u = line.basis @ line.direction
+        positions = line.com_position + np.outer(s, u)
         velocities = line.com_velocity + np.outer(s, line.basis @ line.direction_rate)
+        drives = ()
+        if self.reel is not None:
+            velocities += np.outer(self._payout_velocity(masses), u)
+            drives = (self._drive(),)
         lowest = float(np.min(np.linalg.norm(positions, axis=1)))
         if lowest <= self.orbit.body.radius:
             raise InputError(
@@ -112,4 +143,35 @@ class TetherSystem:
                 release_cut(r, 0 if r.end == "end_a" else n_seg - 1, 0, n_seg)
                 for r in self.releases
             ),
+            drives=drives,
+        )
+
+    def _payout_velocity(self, masses: np.ndarray) -> np.ndarray:
+        """Along-line node speeds [m/s] of a tether paying out at the reel's rate.
+
+        Node i sits at the fraction i/N of the free length, so it moves at (i/N) l' from
+        end A; the cable streaming past it moves at l' (see webmbs.engine.drives). End A
+        recoils so that the material's momentum is zero relative to the centre of mass:
+        every node gets l' (i/N - (M - m_A)/M)."""
+        rate = self.reel.start_rate
+        n = self.tether.n_segments
+        return rate * (np.arange(n + 1) / n - (masses.sum() - masses[0]) / masses.sum())
+
+    def _drive(self) -> LengthDrive:
+        t, reel = self.tether, self.reel
+        n = t.n_segments
+        return LengthDrive(
+            name="tether",
+            anchors=tuple(range(n + 1)),
+            segments=tuple(range(n)),
+            gaps=(0.0,) * n,
+            mass_per_length=t.mass_per_length,
+            axial_stiffness=t.axial_stiffness,
+            damping_ratio=t.damping_ratio,
+            stored_length=t.length,
+            initial_length=reel.initial_length,
+            initial_rate=reel.start_rate,
+            min_length=reel.shortest_length,
+            profile=reel.profile,
+            reel=reel.drum,
         )
