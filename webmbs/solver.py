@@ -90,6 +90,11 @@ class SolverSettings:
 AXIAL_STEP_FACTOR = 0.5  # h * omega_max of the default RK44 step (RK4 is stable to 2.83)
 
 
+# h * omega of a reel drum's mode, coupled once per step (measured on a 5-node chain paid
+# out against a viscous brake: h omega = 2.5 matched an RK44 run at h omega = 0.2 to 0.2 %
+# in payout rate, h omega = 10 gave a noisy exit tension, h omega = 25 went unstable)
+REEL_STEP_FACTOR = 2.0
+
 NEAR_CIRCULAR = 1e-3  # eccentricity up to which the orbital frame may use the implicit solver
 
 
@@ -99,6 +104,7 @@ def default_solver(
     frame: str,
     samples_per_orbit: int = 200,
     eccentricity: float = 0.0,
+    coupling_frequency: float = 0.0,
 ) -> SolverSettings:
     """The default integrator for a model (see the module docstring for the rule).
 
@@ -108,6 +114,10 @@ def default_solver(
         frame: ``"inertial"``, ``"orbital"`` or ``"hill"``.
         samples_per_orbit: stored samples per orbit.
         eccentricity: eccentricity of the centre of mass's orbit [-].
+        coupling_frequency: highest frequency of a mode coupled once per step, outside
+            the integrator (a reel drum against its tether) [rad/s]; any method's step is
+            kept at or below ``REEL_STEP_FACTOR / coupling_frequency`` so that the coupling
+            is stable.
     """
     v.positive("orbit_period", orbit_period, "s")
     accurate = math.inf if highest_frequency <= 0 else AXIAL_STEP_FACTOR / highest_frequency
@@ -117,6 +127,8 @@ def default_solver(
         method, step = "RK44", explicit_step
     else:
         method, step = "GeneralizedAlpha", orbit_period / 10000.0
+    if coupling_frequency > 0.0:
+        step = min(step, REEL_STEP_FACTOR / coupling_frequency)
     interval = orbit_period / samples_per_orbit
     interval = max(1, round(interval / step)) * step
     return SolverSettings(method=method, step=step, output_interval=interval)

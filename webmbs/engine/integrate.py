@@ -191,7 +191,9 @@ def integrate(
         solver,
         end_time,
         n_steps,
-        any(n is not None for n in built.stator_nodes),
+        # motor stators and reel drums are ObjectGenericODE2 masses
+        any(n is not None for n in built.stator_nodes)
+        or any(rt.reel_node is not None for rt in built.drives),
         varying_mass=bool(built.drives),
     )
     built.step_size = h

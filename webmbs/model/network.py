@@ -7,6 +7,7 @@ descriptions that produce one; the engine never needs to know which.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
@@ -372,6 +373,25 @@ class PointMassNetwork:
         """Mass behind every anchor: the node's, or the attachment's body's [kg]."""
         body_mass = np.array([b.mass for b in self.bodies])
         return np.concatenate([self.masses, body_mass[self.attachment_body]])
+
+    def reel_frequency(self) -> float:
+        """Highest frequency of a reel drum and the first node against the exit segment
+        [rad/s]: ``sqrt(k (1/m_drum + 1/m_1))`` at the shortest free length (0 without
+        drums).
+
+        The drum is coupled to the tether once per time step, outside the integrator, so
+        the step has to resolve this mode (:func:`webmbs.solver.default_solver`)."""
+        highest = 0.0
+        masses = self.anchor_masses()
+        for drive in self.drives:
+            if drive.reel is None:
+                continue
+            k = float(drive.stiffness(drive.min_length)[0])
+            m1 = masses[drive.anchors[1]] + drive.mass_slope()[1] * (
+                drive.min_length - drive.initial_length
+            )
+            highest = max(highest, math.sqrt(k * (1.0 / drive.reel.effective_mass + 1.0 / m1)))
+        return highest
 
     def highest_axial_frequency(self) -> float:
         """An upper bound of the highest axial frequency [rad/s] (Gershgorin on M^-1 K).
