@@ -281,7 +281,10 @@ def integrate(
                 reason = "the solver did not converge"
             steps += int(engine.it.currentStepIndex)
             if built.stop_reason:  # a hook stopped the run before its next step
-                t_stop = float(engine.it.currentTime)
+                # Exudyn has already advanced its clock to the end of the step it refused;
+                # the state is still the one at that step's start
+                t_stop = float(engine.it.currentTime) - h
+                steps -= 1
                 if t_stop > times[-1]:
                     p, vv = sample(t_stop)
                     times.append(t_stop)
