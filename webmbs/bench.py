@@ -12,6 +12,7 @@ drop one).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 from collections.abc import Callable
@@ -109,6 +110,24 @@ def mmet_spinup() -> wm.MMET:
     )
 
 
+def _deploy_chain(reeled: bool) -> wm.TetherSystem:
+    """A 5-segment Dyneema (0.5 mm) chain, 200 kg mother and 20 kg daughter: paid out at
+    l' = 0.25 n l from 1 km (``reeled``), or fixed at 1 km (the baseline of the same run)."""
+    orbit = wm.Orbit.circular(altitude=400 * km)
+    tether = wm.Tether.from_material(
+        wm.material("dyneema"), 10 * km, diameter=0.5e-3, n_segments=5, damping_ratio=0.1
+    )
+    reel = None
+    if reeled:
+        profile = wm.ExponentialLength(length0=1 * km, c=0.25, n=orbit.mean_motion)
+        reel = wm.Reel(1 * km, profile=profile)
+    else:
+        tether = dataclasses.replace(tether, length=1 * km)
+    return wm.TetherSystem(
+        orbit, tether, wm.PointMass(200.0, "mother"), wm.PointMass(20.0, "daughter"), reel=reel
+    )
+
+
 CASES = (
     BenchCase(
         "dumbbell_10_orbits",
@@ -150,6 +169,19 @@ CASES = (
         mmet_spinup,
         0.1,
         frame="inertial",
+    ),
+    BenchCase(
+        "deploy_5_segments_1_orbit",
+        "5-segment chain paid out at l' = 0.25 n l from 1 km (x4.8 in an orbit): length "
+        "drive, mass transfer and momentum loads once per step",
+        lambda: _deploy_chain(True),
+        1.0,
+    ),
+    BenchCase(
+        "fixed_5_segments_1_orbit",
+        "the same chain at a fixed 1 km length: the baseline of the drive's cost",
+        lambda: _deploy_chain(False),
+        1.0,
     ),
 )
 

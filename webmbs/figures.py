@@ -85,8 +85,9 @@ def write_figure_set(results: Results, folder: str | Path, title: str = "") -> l
     paths.append(save_figure(fig, folder / "delta_v.png"))
 
     has_stress = "stress" in results
-    fig, axes = plt.subplots(2 if has_stress else 1, 1, figsize=(7.5, 5 if has_stress else 3),
-                             sharex=True, squeeze=False)
+    fig, axes = plt.subplots(
+        2 if has_stress else 1, 1, figsize=(7.5, 5 if has_stress else 3), sharex=True, squeeze=False
+    )
     axes[0, 0].plot(t, results["tension"].values, lw=0.8)
     axes[0, 0].set_ylabel("tension [N]")
     if has_stress:

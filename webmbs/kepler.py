@@ -19,7 +19,6 @@ TWO_PI = 2.0 * math.pi
 _KEPLER_MAX_ITERATIONS = 50
 
 
-
 def _check_elliptic_eccentricity(eccentricity: Any) -> float:
     e = check.real("eccentricity", eccentricity)
     if e < 0.0 or e >= 1.0:
@@ -90,7 +89,6 @@ def mean_from_true(true_anomaly: ArrayLike, eccentricity: float) -> np.ndarray |
 def true_from_mean(mean_anomaly: ArrayLike, eccentricity: float) -> np.ndarray | float:
     """True anomaly nu [rad] of the mean anomaly M [rad] (elliptic), keeping revolutions."""
     return true_from_eccentric(solve_kepler(mean_anomaly, eccentricity), eccentricity)
-
 
 
 __all__ = [

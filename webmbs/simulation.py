@@ -103,6 +103,7 @@ class Simulation:
             frame,
             samples_per_orbit,
             model.orbit.eccentricity,
+            coupling_frequency=self.network.reel_frequency(),
         )
 
     def _com_state(self) -> tuple[np.ndarray, np.ndarray]:
