@@ -1,0 +1,320 @@
+"""Web generators: square and triangular nets of one material, and a net of any shape.
+
+Thread sections come from the materials table (:func:`webmbs.materials.material`, or a
+:class:`~webmbs.materials.Material`): a solid round thread of ``thread_diameter`` [m].
+
+Choices made here (the hub must sit at the origin and be a node):
+
+- **Square** (:func:`square_web`): a (divisions + 1)^2 grid of side ``side`` centred on the
+  hub; corners are the grid corners, counter-clockwise from (-, -). With an even number of
+  divisions and no ``hub_size`` the centre grid node is the hub. Otherwise the hub is a
+  square of ``hub_size`` (a whole number of grid spacings with the parity of ``divisions``;
+  one spacing when ``divisions`` is odd and ``hub_size`` is None): the grid nodes inside it
+  are removed, a hub node is added at the centre and joined by "tie" threads to the grid
+  nodes on the hub square's edge (the hub's rigid structure). ``diagonals=True`` adds *both*
+  diagonals of every cell (crossing, not joined where they cross), which keeps the net's
+  four-fold symmetry.
+- **Triangular** (:func:`triangular_web`): an equilateral triangle cut into divisions^2
+  small triangles, its centroid at the origin and corner 0 on +y. When ``divisions`` is a
+  multiple of 3 the centroid is a lattice node and is the hub; otherwise it is the centroid
+  of one small triangle, and a hub node there is joined to that triangle's three nodes by
+  "tie" threads.
+- Hub areas are covered in the ``cells`` by triangles fanning from the hub node.
+- ``radials=True`` joins the hub to every node of the outer edge ("radial");
+  ``corner_tethers=True`` joins the hub to every corner ("tie"). Threads cross freely. A
+  pair of nodes already joined is not joined again (the first thread made stays).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from webmbs import validators as v
+from webmbs.errors import InputError
+from webmbs.materials import Material
+from webmbs.materials import material as material_named
+from webmbs.web.mesh import WebMesh
+
+
+def _material(value: Material | str) -> Material:
+    if isinstance(value, Material):
+        return value
+    if isinstance(value, str):
+        return material_named(value)
+    raise InputError(
+        f"'material' must be a Material or a material name (got {type(value).__name__} {value!r})"
+    )
+
+
+class _Net:
+    """Nodes, threads (pair -> kind, first one kept) and cells while a generator builds."""
+
+    def __init__(self) -> None:
+        self.positions: list[tuple[float, float, float]] = []
+        self.names: list[str] = []
+        self.threads: dict[tuple[int, int], str] = {}
+        self.cells: list[tuple[int, ...]] = []
+
+    def node(self, x: float, y: float, name: str) -> int:
+        self.positions.append((x, y, 0.0))
+        self.names.append(name)
+        return len(self.positions) - 1
+
+    def join(self, i: int, j: int, kind: str) -> None:
+        self.threads.setdefault((min(i, j), max(i, j)), kind)
+
+    def spokes(self, hub: int, nodes: Sequence[int], kind: str) -> None:
+        for node in nodes:
+            self.join(hub, node, kind)
+
+    def mesh(
+        self,
+        material: Material | str,
+        diameter: float,
+        tie_diameter: float | None,
+        corners: Sequence[int],
+        hub: int,
+    ) -> WebMesh:
+        kinds = tuple(self.threads.values())
+        d = v.positive("thread_diameter", diameter, "m")
+        d_tie = d if tie_diameter is None else v.positive("tie_diameter", tie_diameter, "m")
+        diameters = np.array([d_tie if k == "tie" else d for k in kinds])
+        return web_from_graph(
+            np.array(self.positions),
+            np.array(list(self.threads), dtype=int),
+            material=material,
+            thread_diameter=diameters,
+            thread_kind=kinds,
+            cells=tuple(self.cells),
+            corners=tuple(corners),
+            hub=hub,
+            node_names=tuple(self.names),
+        )
+
+
+def square_web(
+    side: float,
+    divisions: int,
+    *,
+    material: Material | str,
+    thread_diameter: float,
+    diagonals: bool = False,
+    radials: bool = False,
+    hub_size: float | None = None,
+    corner_tethers: bool = False,
+    tie_diameter: float | None = None,
+) -> WebMesh:
+    """A square net of side ``side`` [m] with ``divisions`` cells along each edge.
+
+    ``thread_diameter`` [m] is that of every thread, ``tie_diameter`` [m] that of the "tie"
+    threads (default: the same); ``hub_size`` [m] the side of the hub square (see the
+    module notes for the hub, the diagonals and the radials).
+    """
+    side = v.positive("side", side, "m")
+    n = v.integer_at_least("divisions", divisions, 1)
+    h = side / n
+    if hub_size is None:
+        k = n % 2
+    else:
+        size = v.positive("hub_size", hub_size, "m")
+        k = round(size / h)
+        if abs(k * h - size) > 1e-9 * side or k < 1 or k > n or (n - k) % 2:
+            raise InputError(
+                f"'hub_size' must be a whole number (1 to {n}) of grid spacings {h!r} [m] with "
+                f"the parity of 'divisions' {n}, so the hub square is centred (got {size!r})"
+            )
+    lo, hi = (n - k) // 2, (n + k) // 2  # grid lines bounding the hub square
+
+    def removed(r: int, c: int) -> bool:
+        return lo < r < hi and lo < c < hi
+
+    net = _Net()
+    index: dict[tuple[int, int], int] = {}
+    for r in range(n + 1):
+        for c in range(n + 1):
+            if not removed(r, c):
+                index[r, c] = net.node(-side / 2 + c * h, -side / 2 + r * h, f"r{r}c{c}")
+    corners = [index[0, 0], index[0, n], index[n, n], index[n, 0]]
+    for number, node in enumerate(corners):
+        net.names[node] = f"corner {number}"
+    for (r, c), node in index.items():
+        for other in ((r, c + 1), (r + 1, c)):
+            if other in index:
+                net.join(node, index[other], "mesh")
+    in_hub = [(r, c) for r in range(lo, hi) for c in range(lo, hi)]
+    for r in range(n):
+        for c in range(n):
+            if (r, c) in in_hub:
+                continue
+            quad = (index[r, c], index[r, c + 1], index[r + 1, c + 1], index[r + 1, c])
+            net.cells.append(quad)
+            if diagonals:
+                net.join(quad[0], quad[2], "diagonal")
+                net.join(quad[1], quad[3], "diagonal")
+    if k == 0:
+        hub = index[n // 2, n // 2]
+        net.names[hub] = "hub"
+    else:
+        hub = net.node(0.0, 0.0, "hub")
+        ring = [(lo, c) for c in range(lo, hi)] + [(r, hi) for r in range(lo, hi)]
+        ring += [(hi, c) for c in range(hi, lo, -1)] + [(r, lo) for r in range(hi, lo, -1)]
+        ring_nodes = [index[rc] for rc in ring]
+        net.spokes(hub, ring_nodes, "tie")
+        following = ring_nodes[1:] + ring_nodes[:1]
+        net.cells += [(hub, a, b) for a, b in zip(ring_nodes, following, strict=True)]
+    if radials:
+        edge = [node for (r, c), node in index.items() if r in (0, n) or c in (0, n)]
+        net.spokes(hub, edge, "radial")
+    if corner_tethers:
+        net.spokes(hub, corners, "tie")
+    return net.mesh(material, thread_diameter, tie_diameter, corners, hub)
+
+
+def triangular_web(
+    side: float,
+    divisions: int,
+    *,
+    material: Material | str,
+    thread_diameter: float,
+    radials: bool = False,
+    corner_tethers: bool = False,
+    tie_diameter: float | None = None,
+) -> WebMesh:
+    """An equilateral triangular net of side ``side`` [m], ``divisions`` threads per edge.
+
+    Thread diameters [m] as for :func:`square_web`; see the module notes for the hub.
+    """
+    side = v.positive("side", side, "m")
+    n = v.integer_at_least("divisions", divisions, 1)
+    radius = side / math.sqrt(3.0)
+    a, b, c = (radius * np.array([math.cos(t), math.sin(t)]) for t in np.radians([90, 210, 330]))
+    net = _Net()
+    index: dict[tuple[int, int], int] = {}
+    for i in range(n + 1):
+        for j in range(n + 1 - i):
+            x, y = a + i * (b - a) / n + j * (c - a) / n
+            index[i, j] = net.node(float(x), float(y), f"t{i}_{j}")
+    for (i, j), node in index.items():
+        for other in ((i + 1, j), (i, j + 1)):
+            if other in index:
+                net.join(node, index[other], "mesh")
+        if (i + 1, j) in index and (i, j + 1) in index:
+            net.join(index[i + 1, j], index[i, j + 1], "mesh")
+    up = [(index[i, j], index[i + 1, j], index[i, j + 1]) for (i, j) in index if i + j < n]
+    down = [
+        (index[i + 1, j], index[i + 1, j + 1], index[i, j + 1]) for (i, j) in index if i + j < n - 1
+    ]
+    corners = [index[0, 0], index[n, 0], index[0, n]]
+    for number, node in enumerate(corners):
+        net.names[node] = f"corner {number}"
+    q = n // 3
+    if n % 3 == 0:
+        hub = index[q, q]
+        net.positions[hub] = (0.0, 0.0, 0.0)  # the centroid, without round-off
+        net.names[hub] = "hub"
+        net.cells = up + down
+    else:
+        # the small triangle whose centroid is the web's: up from (q, q), or down
+        if n % 3 == 1:
+            centre = (index[q, q], index[q + 1, q], index[q, q + 1])
+        else:
+            centre = (index[q + 1, q], index[q + 1, q + 1], index[q, q + 1])
+        hub = net.node(0.0, 0.0, "hub")
+        net.spokes(hub, centre, "tie")
+        fan = [(hub, centre[m], centre[(m + 1) % 3]) for m in range(3)]
+        net.cells = [cell for cell in up + down if cell != centre] + fan
+    if radials:
+        edge = [node for (i, j), node in index.items() if i == 0 or j == 0 or i + j == n]
+        net.spokes(hub, edge, "radial")
+    if corner_tethers:
+        net.spokes(hub, corners, "tie")
+    return net.mesh(material, thread_diameter, tie_diameter, corners, hub)
+
+
+def _per_thread(name: str, value: Any, s: int, unit: str) -> np.ndarray:
+    arr = v.real_array(name, value, unit)
+    if arr.shape not in ((), (s,)):
+        raise InputError(f"'{name}' must be a number or have shape ({s},) (got {arr.shape})")
+    return np.broadcast_to(arr, (s,)).copy()
+
+
+def web_from_graph(
+    positions: Any,
+    threads: Any,
+    *,
+    material: Material | str | None = None,
+    thread_diameter: Any = None,
+    thread_area: Any = None,
+    thread_modulus: Any = None,
+    thread_density: Any = None,
+    thread_strength: Any = None,
+    thread_kind: str | Sequence[str] = "mesh",
+    cells: Sequence[Sequence[int]] = (),
+    corners: Sequence[int] = (),
+    hub: int | None = None,
+    node_names: Sequence[str] = (),
+) -> WebMesh:
+    """A net of any shape: node ``positions`` [m] (n, 3) or (n, 2) (then z = 0) and
+    ``threads`` (s, 2) node index pairs.
+
+    Sections: exactly one of ``thread_diameter`` [m] (solid round) or ``thread_area``
+    [m^2], and either a ``material`` (E, density and strength from the table) or
+    ``thread_modulus`` [Pa] and ``thread_density`` [kg/m^3] (``thread_strength`` [Pa]
+    optional, NaN if unknown). Each is a number or one value per thread, as is
+    ``thread_kind``.
+    """
+    pos = v.real_array("positions", positions, "m")
+    if pos.ndim == 2 and pos.shape[1] == 2:
+        pos = np.column_stack([pos, np.zeros(len(pos))])
+    pairs = np.asarray(threads)
+    s = len(pairs) if pairs.ndim == 2 else 0
+    if (thread_diameter is None) == (thread_area is None):
+        raise InputError(
+            "give exactly one of 'thread_diameter' [m] or 'thread_area' [m^2] "
+            f"(got thread_diameter={thread_diameter!r}, thread_area={thread_area!r})"
+        )
+    if thread_diameter is not None:
+        d = _per_thread("thread_diameter", thread_diameter, s, "m")
+        if (d <= 0).any():
+            raise InputError(f"'thread_diameter' must be > 0 [m] (got {float(d.min())!r})")
+        area = math.pi / 4.0 * d**2
+    else:
+        area = _per_thread("thread_area", thread_area, s, "m^2")
+    if material is not None:
+        if thread_modulus is not None or thread_density is not None or thread_strength is not None:
+            raise InputError(
+                "give either 'material' or 'thread_modulus' [Pa], 'thread_density' [kg/m^3] and "
+                "'thread_strength' [Pa], not both"
+            )
+        mat = _material(material)
+        thread_modulus, thread_density = mat.youngs_modulus, mat.density
+        thread_strength = mat.ultimate_strength
+    elif thread_modulus is None or thread_density is None:
+        raise InputError(
+            "give a 'material', or both 'thread_modulus' [Pa] and 'thread_density' [kg/m^3] "
+            f"(got thread_modulus={thread_modulus!r}, thread_density={thread_density!r})"
+        )
+    strength = np.asarray(math.nan if thread_strength is None else thread_strength, dtype=float)
+    if strength.shape == ():
+        strength = np.full(s, float(strength))
+    kinds = (thread_kind,) * s if isinstance(thread_kind, str) else tuple(thread_kind)
+    return WebMesh(
+        positions=pos,
+        threads=pairs,
+        thread_area=area,
+        thread_modulus=_per_thread("thread_modulus", thread_modulus, s, "Pa"),
+        thread_density=_per_thread("thread_density", thread_density, s, "kg/m^3"),
+        thread_strength=strength,
+        thread_kind=kinds,
+        cells=tuple(tuple(c) for c in cells),
+        corners=tuple(corners),
+        hub=hub,
+        node_names=tuple(node_names),
+    )
+
+
+__all__ = ["square_web", "triangular_web", "web_from_graph"]
