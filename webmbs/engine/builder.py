@@ -77,26 +77,30 @@ def frame_matrices(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> 
 
     The object's law is M q'' + D q' + K q = f with q the nodes' *displacements* from their
     reference coordinates ``ref``, so the part of the load that depends on the reference
-    coordinates goes into f.
+    coordinates goes into f. (Vectorised: the length drives rebuild it every step.)
     """
     n = frame.mean_motion
-    size = 3 * len(masses)
-    k_trip: list[list[float]] = []
-    d_trip: list[list[float]] = []
+    m = np.asarray(masses, dtype=float)
+    size = 3 * len(m)
+    base = 3 * np.arange(len(m))
+    if frame.linear:  # Hill: 3n^2 x, 0, -n^2 z
+        axes, coef = (0, 2), (-3.0 * n * n, n * n)
+    else:  # centrifugal n^2 (X, Y, 0)
+        axes, coef = (0, 1), (-n * n, -n * n)
+    rows = np.concatenate([base + a for a in axes])
+    values = np.concatenate([c * m for c in coef])
+    k_trip = np.column_stack([rows, rows, values])
     f = np.zeros(size)
-    for i, m in enumerate(masses):
-        b = 3 * i
-        if frame.linear:
-            kx, ky, kz = -3.0 * m * n * n, 0.0, m * n * n  # Hill: 3n^2 x, 0, -n^2 z
-        else:
-            kx, ky, kz = -m * n * n, -m * n * n, 0.0  # centrifugal n^2 (X, Y, 0)
-        for j, kj in enumerate((kx, ky, kz)):
-            if kj != 0.0:
-                k_trip.append([b + j, b + j, kj])
-                f[b + j] = -kj * ref[i, j]
-        if not frame.linear:
-            f[b] += m * n * n * frame.radius  # the centrifugal load of the offset origin
-        d_trip += [[b, b + 1, -2.0 * m * n], [b + 1, b, 2.0 * m * n]]  # Coriolis
+    f[rows] = -values * np.concatenate([ref[:, a] for a in axes])
+    if not frame.linear:
+        f[base] += m * n * n * frame.radius  # the centrifugal load of the offset origin
+    d_trip = np.column_stack(  # Coriolis
+        [
+            np.concatenate([base, base + 1]),
+            np.concatenate([base + 1, base]),
+            np.concatenate([-2.0 * m * n, 2.0 * m * n]),
+        ]
+    )
     return _sparse(k_trip, size), _sparse(d_trip, size), f.tolist()
 
 

@@ -210,7 +210,8 @@ class DriveRuntime:
     def _check_length(self, t: float, length: float, next_length: float) -> str | None:
         d = self.drive
         low = min(length, next_length)
-        if low < d.min_length:
+        # a profile that ends at min_length may round just below it
+        if low < d.min_length * (1.0 - 1e-12):
             what = "zero length" if low <= 0.0 else f"{low:.6g} m"
             return (
                 f"drive {d.name!r}: the free length would fall to {what} in the step from "

@@ -8,7 +8,9 @@ line, or a constant torque), is switched on between ``on_time`` and ``off_time``
 eclipse model, off while the facility is in Earth's shadow (a solar-powered motor).
 
 The symmetric MMET has equal arms and payloads; give ``tether_b`` and unequal payloads for
-the asymmetric variant.
+the asymmetric variant. With a :class:`~webmbs.model.deployment.Reel` the facility pays its
+tethers out (or reels them in) during the run: one length drive per arm, anchored at the
+arm's rim attachment.
 
 Rigid bodies are simulated in the inertial frame (see :mod:`webmbs.engine.builder`).
 """
@@ -25,8 +27,15 @@ from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.model.attitude import Attitude, LineStart, line_offsets
 from webmbs.model.bodies import PointMass, RigidBody
+from webmbs.model.deployment import Reel
 from webmbs.model.events import Release, release_cut
-from webmbs.model.network import BodyState, BodyTorque, PointMassNetwork, segment_damping
+from webmbs.model.network import (
+    BodyState,
+    BodyTorque,
+    LengthDrive,
+    PointMassNetwork,
+    segment_damping,
+)
 from webmbs.model.tether import Tether
 from webmbs.orbit import Orbit
 
@@ -136,6 +145,15 @@ class MMET:
             rates relative to the LVLH frame; ``psi_rate`` is the initial spin rate.
         tether_b: arm B's tether, for an asymmetric MMET.
         releases: payload releases during the run (``Release("payload_b", angle=0.0)``).
+        reel: the facility's reel, paying out (or reeling in) both tethers the same way
+            (:class:`~webmbs.model.deployment.Reel`; with a drum, each arm has its own drum
+            coordinate and the same drum law). Each arm's tether ``length`` is then its whole
+            cable and ``reel.initial_length`` the free length of each arm at t = 0. The
+            stored cable of both arms rides on the facility: its mass is part of the
+            facility body's mass, at the body's centre of mass, and adds no inertia. With
+            ``payload_a=None`` only arm B is reeled. The arms' length drives are named as
+            their chains (``"arm_a"``, ``"arm_b"``; ``"tether"`` for the single arm), so
+            the results hold ``free_length_arm_a``, ``free_length_arm_b`` (``free_length``).
     """
 
     orbit: Orbit
@@ -148,6 +166,7 @@ class MMET:
     attitude: Attitude = field(default_factory=Attitude)
     tether_b: Tether | None = None
     releases: tuple[Release, ...] = ()
+    reel: Reel | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "releases", tuple(self.releases))
@@ -197,14 +216,24 @@ class MMET:
             raise InputError(
                 f"'tether_b' must be a Tether or None (got {type(self.tether_b).__name__})"
             )
+        if self.reel is not None:
+            if not isinstance(self.reel, Reel):
+                raise InputError(f"'reel' must be a Reel or None (got {type(self.reel).__name__})")
+            arm_a, arm_b = self.arms
+            for arm in (arm_a, arm_b) if self.payload_a is not None else (arm_b,):
+                self.reel.check_against(arm.length)
 
     @property
     def arms(self) -> tuple[Tether, Tether]:
         return self.tether, self.tether_b or self.tether
 
+    def _free(self, arm: Tether) -> float:
+        """Free length of ``arm`` at t = 0 [m]: the reel's, or the whole tether."""
+        return arm.length if self.reel is None else self.reel.initial_length
+
     @property
     def total_mass(self) -> float:
-        """Facility, tethers and payloads [kg]."""
+        """Facility, tethers (free and stored) and payloads [kg]."""
         a, b = self.arms
         if self.payload_a is None:
             return self.facility.mass + b.mass + self.payload_b.mass
@@ -215,10 +244,17 @@ class MMET:
         arm_a, arm_b = self.arms
         two_arms = self.payload_a is not None
         na, nb = (arm_a.n_segments if two_arms else 0), arm_b.n_segments
-        seg_a = arm_a.mass_per_length * arm_a.segment_length if two_arms else 0.0
-        seg_b = arm_b.mass_per_length * arm_b.segment_length
-        # the half segment next to each attachment rides on the facility
-        facility_mass = self.facility.mass + 0.5 * (seg_a + seg_b)
+        # free segment lengths, spring constants and masses (with a reel, of the free part)
+        len_a, len_b = self._free(arm_a) / arm_a.n_segments, self._free(arm_b) / nb
+        k_seg_a, k_seg_b = arm_a.axial_stiffness / len_a, arm_b.axial_stiffness / len_b
+        seg_a = arm_a.mass_per_length * len_a if two_arms else 0.0
+        seg_b = arm_b.mass_per_length * len_b
+        stored = arm_b.mass_per_length * (arm_b.length - self._free(arm_b))
+        if two_arms:
+            stored += arm_a.mass_per_length * (arm_a.length - self._free(arm_a))
+        # the half segment next to each attachment, and the cable on the reel, ride on the
+        # facility (the stored cable at its centre of mass: no inertia)
+        facility_mass = self.facility.mass + 0.5 * (seg_a + seg_b) + stored
         # line points, from payload A to payload B: tip A, interior A (outer to inner),
         # facility centre, interior B (inner to outer), tip B (no A points with one arm)
         masses_a = np.full(na, seg_a)
@@ -228,21 +264,13 @@ class MMET:
         masses_b[-1] = self.payload_b.mass + 0.5 * seg_b
         line_masses = np.concatenate([masses_a, [facility_mass], masses_b])
         # the gaps next to the facility hold one segment plus the rigid hub radius; give
-        # them the segment's compliance stretched over the longer gap
+        # them the segment's compliance stretched over the longer gap (these place the
+        # nodes at t = 0 only; the network's segment runs from the rim attachment)
         gap = self.hub_radius
-        rest_a = [*[arm_a.segment_length] * (na - 1), arm_a.segment_length + gap][:na]
-        k_a = [
-            *[arm_a.segment_stiffness] * (na - 1),
-            arm_a.segment_stiffness * (1 + gap / arm_a.segment_length),
-        ][:na]
-        rest = np.array([*rest_a, arm_b.segment_length + gap, *[arm_b.segment_length] * (nb - 1)])
-        k_line = np.array(
-            [
-                *k_a,
-                arm_b.segment_stiffness * (1 + gap / arm_b.segment_length),
-                *[arm_b.segment_stiffness] * (nb - 1),
-            ]
-        )
+        rest_a = [*[len_a] * (na - 1), len_a + gap][:na]
+        k_a = [*[k_seg_a] * (na - 1), k_seg_a * (1 + gap / len_a)][:na]
+        rest = np.array([*rest_a, len_b + gap, *[len_b] * (nb - 1)])
+        k_line = np.array([*k_a, k_seg_b * (1 + gap / len_b), *[k_seg_b] * (nb - 1)])
         line = LineStart.of(self.orbit, self.attitude)
         s, _ = line_offsets(line_masses, rest, k_line, line.axial_rate_sq)
         basis, u_l = line.basis, line.direction
@@ -251,6 +279,8 @@ class MMET:
         centre = na  # index of the facility on the line
         positions = r_c + np.outer(s, u)
         velocities = v_c + np.outer(s, du)
+        if self.reel is not None:
+            velocities += np.outer(self._payout_velocity(line_masses, centre), u)
         node_rows = [i for i in range(len(s)) if i != centre]
         # facility orientation: x along the line, z normal to the plane of u and du/dpsi
         z_l = np.cross(u_l, self.attitude.partials()[0])
@@ -278,7 +308,7 @@ class MMET:
         node_masses = line_masses[node_rows]
         anchor_mass = np.concatenate([node_masses, [facility_mass] * (2 if two_arms else 1)])
         seg = np.array(segments)
-        k = np.array([arm_a.segment_stiffness] * na + [arm_b.segment_stiffness] * nb)
+        k = np.array([k_seg_a] * na + [k_seg_b] * nb)
         zeta = np.array([arm_a.damping_ratio] * na + [arm_b.damping_ratio] * nb)
         damping = np.array(
             [
@@ -312,26 +342,34 @@ class MMET:
             *[f"arm_b{i}" for i in range(1, nb)],
             self.payload_b.name,
         )
+        chains = (
+            {
+                "tether": np.array([*nodes_a, att_a, att_b, *nodes_b]),
+                "arm_a": np.array([att_a, *nodes_a[::-1]]),
+                "arm_b": np.array([att_b, *nodes_b]),
+            }
+            if two_arms
+            else {"tether": np.array([att_b, *nodes_b])}
+        )
+        drives = ()
+        if self.reel is not None:
+            # each arm's chain from its attachment outward; its segments in the same order
+            arms = [("arm_a", arm_a, range(na - 1, -1, -1)), ("arm_b", arm_b, range(na, na + nb))]
+            if not two_arms:
+                arms = [("tether", arm_b, range(nb))]
+            drives = tuple(self._drive(name, arm, chains[name], seg_k) for name, arm, seg_k in arms)
         return PointMassNetwork(
             masses=node_masses,
             positions=positions[node_rows],
             velocities=velocities[node_rows],
             segments=seg,
-            rest_lengths=np.array([arm_a.segment_length] * na + [arm_b.segment_length] * nb),
+            rest_lengths=np.array([len_a] * na + [len_b] * nb),
             stiffness=k,
             damping=damping,
             areas=np.array([section(arm_a, "area")] * na + [section(arm_b, "area")] * nb),
             strengths=np.array([section(arm_a, "s")] * na + [section(arm_b, "s")] * nb),
             mu=self.orbit.mu,
-            chains=(
-                {
-                    "tether": np.array([*nodes_a, att_a, att_b, *nodes_b]),
-                    "arm_a": np.array([att_a, *nodes_a[::-1]]),
-                    "arm_b": np.array([att_b, *nodes_b]),
-                }
-                if two_arms
-                else {"tether": np.array([att_b, *nodes_b])}
-            ),
+            chains=chains,
             node_names=names,
             bodies=(body,),
             attachments=np.array([[-gap, 0, 0], [gap, 0, 0]] if two_arms else [[gap, 0, 0]], float),
@@ -341,6 +379,55 @@ class MMET:
                 release_cut(r, 0 if r.end == "payload_a" else len(seg) - 1, 0, n_nodes - 1)
                 for r in self.releases
             ),
+            drives=drives,
+        )
+
+    def _payout_velocity(self, line_masses: np.ndarray, centre: int) -> np.ndarray:
+        """Velocities [m/s] along the line (payload A to B) of the line points of arms
+        paying out at the reel's rate l', from payload A to payload B.
+
+        The node a fraction i/N out along an arm moves outward at (i/N) l' relative to its
+        attachment; the cable streaming past it moves at (1 - i/N) l' faster still (see
+        webmbs.engine.drives), so all of an arm's material moves outward at l' relative to
+        the facility. Every point also gets the facility's recoil c, which makes the
+        material's momentum zero relative to the centre of mass: M c = -l' (M_B - M_A),
+        with M_A, M_B the node masses of each arm (c = 0 for a symmetric MMET).
+        """
+        rate = self.reel.start_rate
+        n = len(line_masses)
+        outward = np.zeros(n)  # +1 on arm B (along the line), -1 on arm A
+        fraction = np.zeros(n)
+        if centre > 0:  # arm A: points 0 (payload A, i = N) to centre - 1 (i = 1)
+            outward[:centre] = -1.0
+            fraction[:centre] = np.arange(centre, 0, -1) / centre
+        n_b = n - centre - 1
+        outward[centre + 1 :] = 1.0
+        fraction[centre + 1 :] = np.arange(1, n_b + 1) / n_b
+        recoil = -rate * np.dot(line_masses, outward) / line_masses.sum()
+        return recoil + rate * outward * fraction
+
+    def _drive(self, name: str, arm: Tether, chain: np.ndarray, segments: range) -> LengthDrive:
+        """The length drive of one arm: its chain from the attachment (the reel) outward.
+
+        The chain's first segment runs from the rim attachment, not the facility's centre,
+        so no segment holds the hub radius (``gaps`` all 0); the rest length ``l/N + hub
+        radius`` that :meth:`network` gives the line's first gap treats the facility as a
+        point at its centre, only to place the nodes at t = 0."""
+        reel = self.reel
+        return LengthDrive(
+            name=name,
+            anchors=tuple(int(a) for a in chain),
+            segments=tuple(segments),
+            gaps=(0.0,) * arm.n_segments,
+            mass_per_length=arm.mass_per_length,
+            axial_stiffness=arm.axial_stiffness,
+            damping_ratio=arm.damping_ratio,
+            stored_length=arm.length,
+            initial_length=reel.initial_length,
+            initial_rate=reel.start_rate,
+            min_length=reel.shortest_length,
+            profile=reel.profile,
+            reel=reel.drum,
         )
 
     def extra_outputs(self, network: PointMassNetwork, time: np.ndarray, entries: dict) -> dict:

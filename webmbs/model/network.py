@@ -380,7 +380,9 @@ class PointMassNetwork:
         drums).
 
         The drum is coupled to the tether once per time step, outside the integrator, so
-        the step has to resolve this mode (:func:`webmbs.solver.default_solver`)."""
+        the step has to resolve this mode (:func:`webmbs.solver.default_solver`), and four
+        times the decay rate ``|dF/dl'| / m_drum`` of its own law (a stiff brake on a
+        light drum)."""
         highest = 0.0
         masses = self.anchor_masses()
         for drive in self.drives:
@@ -390,7 +392,11 @@ class PointMassNetwork:
             m1 = masses[drive.anchors[1]] + drive.mass_slope()[1] * (
                 drive.min_length - drive.initial_length
             )
-            highest = max(highest, math.sqrt(k * (1.0 / drive.reel.effective_mass + 1.0 / m1)))
+            mass = drive.reel.effective_mass
+            # the law's own decay rate, held over a step like explicit Euler: 4 c/m keeps
+            # h c/m <= 0.5 at the default step, so the payout rate does not overshoot zero
+            spring = math.sqrt(k * (1.0 / mass + 1.0 / m1))
+            highest = max(highest, spring, 4.0 * _law_rate(drive) / mass)
         return highest
 
     def highest_axial_frequency(self) -> float:
@@ -413,6 +419,18 @@ class PointMassNetwork:
         np.add.at(load, self.segments[:, 0], stiffness)
         np.add.at(load, self.segments[:, 1], stiffness)
         return float(np.sqrt(np.max(2.0 * load / masses)))
+
+
+def _law_rate(drive: LengthDrive) -> float:
+    """Largest |dF/dl'| [N s/m] of a drum's law, at rest and at the initial payout rate
+    (a regularised friction is steepest at rest)."""
+    slopes = []
+    for rate in (0.0, drive.initial_rate):
+        delta = max(1e-6, 1e-6 * abs(rate))
+        up = drive.reel.force(0.0, drive.initial_length, rate + delta, 0.0)
+        down = drive.reel.force(0.0, drive.initial_length, rate - delta, 0.0)
+        slopes.append(abs(up - down) / (2.0 * delta))
+    return max(slopes)
 
 
 def lumped_chain_masses(
