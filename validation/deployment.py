@@ -22,6 +22,7 @@ gradient the reference assumes; the exact-gravity frames differ from it by O(l /
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -352,6 +353,61 @@ def _retrieval(ctx: Context, orbits: float) -> list[CaseResult]:
     ]
 
 
+def _mmet_payout(ctx: Context) -> CaseResult:
+    """An MMET paying both arms out from its spinning facility: spin angular momentum."""
+    weak = CentralBody("weak central body", mu=wm.MU_EARTH * 1e-8, radius=1 * km)
+    orbit = wm.Orbit(
+        semi_major_axis=7000 * km,
+        eccentricity=0.0,
+        inclination=0.0,
+        raan=0.0,
+        arg_perigee=0.0,
+        true_anomaly=0.0,
+        body=weak,
+    )
+    profile = wm.QuinticLength(100.0, 300.0, 0.0, 120.0)
+    mmet = wm.MMET(
+        orbit=orbit,
+        facility=wm.RigidBody.disc(1000.0, 2.0),
+        tether=wm.Tether(
+            length=300.0, axial_stiffness=1e5, mass_per_length=1e-3, n_segments=2, damping_ratio=0.1
+        ),
+        payload_a=wm.PointMass(100.0, "payload A"),
+        payload_b=wm.PointMass(100.0, "payload B"),
+        hub_radius=2.0,
+        attitude=wm.Attitude(psi_rate=0.2),
+        reel=wm.Reel(100.0, profile=profile),
+    )
+    sim = wm.Simulation(mmet, frame="inertial")
+    # the weak body's orbit takes 670 days: sample every second of the 150 s run instead
+    sim.solver = dataclasses.replace(sim.solver, output_interval=1.0)
+    res = sim.run(duration=150.0)
+    total = res["total_mass"].values[:, None]
+    spin = res["angular_momentum"].values - total * np.cross(
+        res["com_position"].values, res["com_velocity"].values
+    )
+    h = spin[:, 2]
+    drift = float(np.max(np.abs(h - h[0])) / abs(h[0]))
+    rate = res["body_spin_rate"].values[:, 0]
+    return CaseResult(
+        name="mmet_payout_spin_angular_momentum",
+        quantity="max |H_spin(t) - H_spin(0)| / H_spin(0), MMET arms paid out 100 -> 300 m",
+        measured=drift,
+        reference=0.0,
+        rel_error=drift,
+        tolerance=5e-4,
+        source="conservation of angular momentum about the centre of mass (no external "
+        "torque: a central body of 1e-8 of the Earth's mu); facility, both arms' material "
+        "and payloads",
+        tolerance_reason="5e-4: the cable's momentum transfer between the Eulerian nodes "
+        "errs by O(lambda / N^2) (measured on this MMET: 5e-3 at 10 g/m and N = 1, 1.3e-3 "
+        "at N = 2, 3.4e-4 at N = 4, linear in lambda), so 1 g/m at N = 2 gives about 1.3e-4; "
+        "RK44 at the default step conserves it to 1e-6",
+        detail=f"{run_text(res)}; facility 1000 kg disc, 2 x 100 kg payloads, 1 g/m cable, "
+        f"quintic 100 -> 300 m in 120 s; facility spin {rate[0]:.4f} -> {rate[-1]:.4f} rad/s",
+    )
+
+
 def run(ctx: Context) -> list[CaseResult]:
     scale = 0.5 if ctx.quick else 1.0
     return [
@@ -362,4 +418,5 @@ def run(ctx: Context) -> list[CaseResult]:
         _spin(ctx, 3 * km, 1 * km, 0.01),
         _mass_cycle(ctx),
         *_retrieval(ctx, 2.0 * scale),
+        _mmet_payout(ctx),
     ]
