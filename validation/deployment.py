@@ -67,6 +67,24 @@ def _dumbbell(
     )
 
 
+def _path_result(
+    name: str, quantity: str, relative: float, reason: str, detail: str, plot: Path
+) -> CaseResult:
+    """A psi(t) path check against the Lagrangian reference: max error over a scale."""
+    return CaseResult(
+        name=name,
+        quantity=quantity,
+        measured=relative,
+        reference=0.0,
+        rel_error=relative,
+        tolerance=1e-3,
+        source=SOURCE,
+        tolerance_reason=reason,
+        detail=detail,
+        plots=(str(plot),),
+    )
+
+
 def _exponential(ctx: Context, c: float, orbits: float) -> list[CaseResult]:
     """Deployment l' = c n l from 100 m and psi = 0: the path against the reference, and
     the angle it settles at against sin 2psi = -4c/3."""
@@ -100,21 +118,16 @@ def _exponential(ctx: Context, c: float, orbits: float) -> list[CaseResult]:
         f"{MASSES[1]:g} kg, massless tether, E A = 1e6 N"
     )
     return [
-        CaseResult(
-            name=f"deployment_angle_{tag}_path",
-            quantity=f"max |psi - psi_ref| / |psi_steady|, l' = {c:g} n l from psi = 0",
-            measured=err / abs(steady),
-            reference=0.0,
-            rel_error=err / abs(steady),
-            tolerance=1e-3,
-            source=SOURCE,
-            tolerance_reason="1e-3: generalised-alpha at h = T/10000 (second order, "
-            "numerical damping 0.8 on the axial mode only) and the tether's axial "
-            "compliance, strain T/EA < 1e-7; the rest length follows the profile's "
-            "piecewise-linear interpolant (error l'' h^2/8 = 1e-9 of l). Measured 5e-5 at c = "
-            "0.25, 1e-5 at c = 0.5",
-            detail=f"{detail}; max error {err / deg:.2e} deg",
-            plots=(str(plot),),
+        _path_result(
+            f"deployment_angle_{tag}_path",
+            f"max |psi - psi_ref| / |psi_steady|, l' = {c:g} n l from psi = 0",
+            err / abs(steady),
+            "1e-3: generalised-alpha at h = T/10000 (second order, numerical damping 0.8 on "
+            "the axial mode only) and the tether's axial compliance, strain T/EA < 1e-7; the "
+            "rest length follows the profile's piecewise-linear interpolant (error l'' h^2/8 "
+            "= 1e-9 of l). Measured 5e-5 at c = 0.25, 1e-5 at c = 0.5",
+            f"{detail}; max error {err / deg:.2e} deg",
+            plot,
         ),
         CaseResult(
             name=f"deployment_angle_{tag}_steady",
@@ -163,19 +176,15 @@ def _no_steady_state(ctx: Context) -> list[CaseResult]:
         f"the reference's tension turns negative at t = {res.time[taut][-1]:.0f} s"
     )
     return [
-        CaseResult(
-            name="deployment_c1_path_while_taut",
-            quantity="max |psi - psi_ref| / 45 deg while the reference tension > 0, c = 1",
-            measured=err / (45 * deg),
-            reference=0.0,
-            rel_error=err / (45 * deg),
-            tolerance=1e-3,
-            source=SOURCE,
-            tolerance_reason="1e-3, as deployment_angle_c025_path (same integrator and "
-            "tether); after the reference's tension turns negative the tension-only tether "
-            "goes slack and the rigid reference no longer applies",
-            detail=f"{detail}; max error {err / deg:.2e} deg",
-            plots=(str(plot),),
+        _path_result(
+            "deployment_c1_path_while_taut",
+            "max |psi - psi_ref| / 45 deg while the reference tension > 0, c = 1",
+            err / (45 * deg),
+            "1e-3, as deployment_angle_c025_path (same integrator and tether); after the "
+            "reference's tension turns negative the tension-only tether goes slack and the "
+            "rigid reference no longer applies",
+            f"{detail}; max error {err / deg:.2e} deg",
+            plot,
         ),
         CaseResult(
             name="deployment_c1_no_steady_state",
@@ -193,10 +202,11 @@ def _no_steady_state(ctx: Context) -> list[CaseResult]:
     ]
 
 
-def _spin(ctx: Context, l0: float, l1: float, omega0: float) -> CaseResult:
-    """A spinning dumbbell paid out (or reeled in) without torque: Omega l^2 constant."""
+def _torque_free_orbit() -> wm.Orbit:
+    """A 7000 km circular orbit about a body of 1e-8 of the Earth's mu: its gravity
+    gradient, (n / Omega)^2 < 1e-9 of a spinning system's dynamics, is negligible."""
     weak = CentralBody("weak central body", mu=wm.MU_EARTH * 1e-8, radius=1 * km)
-    orbit = wm.Orbit(
+    return wm.Orbit(
         semi_major_axis=7000 * km,
         eccentricity=0.0,
         inclination=0.0,
@@ -205,6 +215,11 @@ def _spin(ctx: Context, l0: float, l1: float, omega0: float) -> CaseResult:
         true_anomaly=0.0,
         body=weak,
     )
+
+
+def _spin(ctx: Context, l0: float, l1: float, omega0: float) -> CaseResult:
+    """A spinning dumbbell paid out (or reeled in) without torque: Omega l^2 constant."""
+    orbit = _torque_free_orbit()
     n = orbit.mean_motion
     duration = 3 * 2 * np.pi / 0.03  # about three turns at the mean spin rate
     profile = wm.QuinticLength(l0, l1, 0.0, duration)
@@ -325,18 +340,14 @@ def _retrieval(ctx: Context, orbits: float) -> list[CaseResult]:
     )
     detail = f"{run_text(res)}, {orbits:g} orbits, quintic 10 -> 2 km, psi0 = 2 deg"
     return [
-        CaseResult(
-            name="retrieval_libration_path",
-            quantity="max |psi - psi_ref| / max |psi_ref|, retrieval 10 -> 2 km",
-            measured=err / float(np.max(np.abs(psi_ref))),
-            reference=0.0,
-            rel_error=err / float(np.max(np.abs(psi_ref))),
-            tolerance=1e-3,
-            source=SOURCE,
-            tolerance_reason="1e-3, as deployment_angle_c025_path (same integrator; the "
-            "swing is larger, so the integrator's phase error grows with it)",
-            detail=f"{detail}; max error {err / deg:.2e} deg",
-            plots=(str(plot),),
+        _path_result(
+            "retrieval_libration_path",
+            "max |psi - psi_ref| / max |psi_ref|, retrieval 10 -> 2 km",
+            err / float(np.max(np.abs(psi_ref))),
+            "1e-3, as deployment_angle_c025_path (same integrator; the swing is larger, so "
+            "the integrator's phase error grows with it)",
+            f"{detail}; max error {err / deg:.2e} deg",
+            plot,
         ),
         CaseResult(
             name="retrieval_libration_growth",
@@ -355,16 +366,7 @@ def _retrieval(ctx: Context, orbits: float) -> list[CaseResult]:
 
 def _mmet_payout(ctx: Context) -> CaseResult:
     """An MMET paying both arms out from its spinning facility: spin angular momentum."""
-    weak = CentralBody("weak central body", mu=wm.MU_EARTH * 1e-8, radius=1 * km)
-    orbit = wm.Orbit(
-        semi_major_axis=7000 * km,
-        eccentricity=0.0,
-        inclination=0.0,
-        raan=0.0,
-        arg_perigee=0.0,
-        true_anomaly=0.0,
-        body=weak,
-    )
+    orbit = _torque_free_orbit()
     profile = wm.QuinticLength(100.0, 300.0, 0.0, 120.0)
     mmet = wm.MMET(
         orbit=orbit,
