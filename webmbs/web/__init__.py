@@ -11,12 +11,15 @@ Pure numpy, scipy and trimesh (no Exudyn):
 - :mod:`~webmbs.web.export`: :func:`to_trimesh` (faces) and :func:`threads_path` (lines).
 - :mod:`~webmbs.web.equilibrium`: :func:`centrifugal_equilibrium`, the shape and tensions
   of the net spinning about its hub.
+- :mod:`~webmbs.web.system`: :class:`WebSystem`, a web spinning on an orbit: the model
+  :class:`webmbs.Simulation` runs (it only builds the network; the engine holds Exudyn).
 """
 
 from webmbs.web.equilibrium import EquilibriumError, WebEquilibrium, centrifugal_equilibrium
 from webmbs.web.export import threads_path, to_trimesh
 from webmbs.web.generators import square_web, triangular_web, web_from_graph
 from webmbs.web.mesh import THREAD_KINDS, WebMesh
+from webmbs.web.system import WebSystem, web_plane_basis
 from webmbs.web.topology import check_topology, graph_route, path_threads
 
 __all__ = [
@@ -24,6 +27,7 @@ __all__ = [
     "EquilibriumError",
     "WebEquilibrium",
     "WebMesh",
+    "WebSystem",
     "centrifugal_equilibrium",
     "check_topology",
     "graph_route",
@@ -33,4 +37,5 @@ __all__ = [
     "to_trimesh",
     "triangular_web",
     "web_from_graph",
+    "web_plane_basis",
 ]

@@ -1,0 +1,285 @@
+"""A spinning web on an orbit: the model record that turns a :class:`WebMesh` into a network.
+
+``WebSystem(orbit, mesh, spin_rate, ...)`` describes a cable net spinning about its normal
+with its centre of mass on ``orbit``, daughter satellites on its corners and a hub at its
+centre; :meth:`WebSystem.network` discretises it into the point masses and tension-only
+segments the engine builds (:class:`~webmbs.model.network.PointMassNetwork`): one node per
+mesh node, one segment per thread.
+
+Choices made here:
+
+- **Spin.** ``spin_rate`` is the web's rate about its normal relative to the LVLH frame, as
+  ``Attitude.psi_rate`` is a tether's. The web starts as a rigid body spinning about its
+  normal only: its inertial angular velocity is ``omega n`` with
+  ``omega = spin_rate + n_orb (n . z)``, n_orb = |r x v| / r^2 the LVLH frame's rate about
+  the orbit normal z at t = 0 (:attr:`WebSystem.inertial_spin_rate`). The frame's rate
+  across the normal is not given to the web, so a tilted web's normal starts fixed in
+  inertial space (the gyroscopic behaviour of a spinning net) rather than turning with the
+  LVLH frame. For the default normal (the orbit normal) this is exactly a tether's
+  ``psi_rate`` rule: the inertial spin is ``spin_rate + n_orb``.
+- **Plane.** ``normal`` is the web's +z in LVLH components; the web's +x is the local
+  vertical (LVLH x) projected on the web plane, or the along-track direction (LVLH y)
+  projected when the normal is radial, and +y = normal x (+x). The default web lies in the
+  orbit plane with its x axis radial at t = 0.
+- **Pretension.** With ``pretension=True`` the nodes start at the web's centrifugal
+  equilibrium (:func:`~webmbs.web.centrifugal_equilibrium`) at ``|omega|`` with the hub held
+  at the spin centre, so every taut thread starts at its equilibrium stretch and the net
+  does not snap; gravity gradient (n_orb^2 against omega^2) is left out of that balance.
+  With ``pretension=False`` the nodes start at the mesh's rest shape (every thread at its
+  rest length, no tension).
+- **Start.** Node velocities are the rigid spin ``omega n x (r - r_cm)`` plus the orbit's
+  velocity, positions are shifted so that the mass-weighted mean is the orbit's state:
+  the centre of mass is exactly on the orbit at t = 0 and moves with it. For a web whose
+  masses are not balanced about the hub the equilibrium (about the hub) and the spin (about
+  the centre of mass) differ, and the net starts with a transient; a plain square grid
+  (no diagonals, radials or corner tethers: no shear stiffness) with unequal corners has
+  no equilibrium the solver finds (:class:`~webmbs.web.EquilibriumError`, measured for
+  corners unequal by 1 %), so such a web needs ``pretension=False`` or bracing.
+- **Hub.** A point mass ``hub_mass`` on the hub node, or a :class:`~webmbs.RigidBody`
+  ``hub`` whose *mass* is put on the hub node: its inertia is not modelled. Coupling a rigid
+  hub (threads anchored on its rim, as the MMET's tethers are) is future work; it needs a
+  hub radius, rim attachment points per hub thread with their rest lengths shortened by it,
+  and an equilibrium with the rim points held (the mesh's hub node replaced by them).
+- **Threads.** Segment stiffness ``E A / L0`` and damping
+  :func:`~webmbs.model.network.segment_damping` with the thread's end masses; the engine's
+  springs carry tension only. A web has no tether chains, so the results hold no attitude
+  angles (psi, alpha); the net's state is in the node, segment and momentum series.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from webmbs import validators as v
+from webmbs.errors import InputError
+from webmbs.frames import lvlh_basis
+from webmbs.model.bodies import RigidBody
+from webmbs.model.network import PointMassNetwork, segment_damping
+from webmbs.orbit import Orbit
+from webmbs.web.equilibrium import WebEquilibrium, centrifugal_equilibrium
+from webmbs.web.mesh import WebMesh
+
+
+def web_plane_basis(normal: Any) -> np.ndarray:
+    """Columns: the web's x, y and z (the unit ``normal``) axes in LVLH components [-].
+
+    x is the LVLH x axis projected on the web plane, or LVLH y projected when ``normal`` is
+    within 1e-6 rad of radial; y = z cross x.
+    """
+    z = v.vector3("normal", normal)
+    if not np.linalg.norm(z) > 0.0:
+        raise InputError(f"'normal' must be a non-zero 3-vector [-] (got {z.tolist()})")
+    z = z / np.linalg.norm(z)
+    for axis in np.eye(3)[:2]:
+        x = axis - (axis @ z) * z
+        if np.linalg.norm(x) > 1e-6:
+            break
+    x = x / np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+@dataclass(frozen=True)
+class WebSystem:
+    """A web spinning about its normal, with its centre of mass on ``orbit``.
+
+    Args:
+        orbit: the osculating orbit of the centre of mass at t = 0.
+        mesh: the net (:class:`~webmbs.web.WebMesh`); it needs a hub node (the spin centre).
+        spin_rate: rate about the web's normal relative to the LVLH frame [rad/s], either
+            sign (positive: counter-clockwise seen from +normal); the inertial spin adds the
+            LVLH frame's rate along the normal (see the module notes).
+        corner_masses: point masses on the mesh's corner nodes (daughter satellites) [kg],
+            >= 0: one number for every corner, or one per corner in ``mesh.corners`` order.
+        hub_mass: a point mass on the hub node [kg], >= 0 (only without ``hub``).
+        hub: a rigid hub (the central facility); its mass goes on the hub node, its inertia
+            is not modelled (see the module notes). None: ``hub_mass`` only.
+        normal: the web's normal (its +z) in LVLH components [-]; default the orbit normal.
+        damping_ratio: axial damping ratio of every thread, >= 0 [-].
+        pretension: start at the centrifugal equilibrium (True) or the rest shape (False).
+    """
+
+    orbit: Orbit
+    mesh: WebMesh
+    spin_rate: float
+    corner_masses: float | tuple[float, ...] = 0.0
+    hub_mass: float = 0.0
+    hub: RigidBody | None = None
+    normal: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    damping_ratio: float = 0.0
+    pretension: bool = True
+
+    def __post_init__(self) -> None:
+        for name, kind, phrase in [("orbit", Orbit, "an Orbit"), ("mesh", WebMesh, "a WebMesh")]:
+            if not isinstance(getattr(self, name), kind):
+                raise InputError(
+                    f"'{name}' must be {phrase} (got {type(getattr(self, name)).__name__})"
+                )
+        mesh = self.mesh
+        if mesh.hub is None:
+            raise InputError(
+                "'mesh' must have a hub node (the spin centre, at its origin) (got hub=None)"
+            )
+        object.__setattr__(self, "spin_rate", v.real("spin_rate", self.spin_rate, "rad/s"))
+        n_corners = len(mesh.corners)
+        if np.ndim(self.corner_masses) == 0:
+            each = v.non_negative("corner_masses", self.corner_masses, "kg")
+            if each > 0.0 and n_corners == 0:
+                raise InputError(
+                    f"'corner_masses' must be 0 [kg]: the mesh has no corners (got {each!r})"
+                )
+            corners: float | tuple[float, ...] = each
+        else:
+            arr = v.real_array("corner_masses", self.corner_masses, "kg")
+            if arr.shape != (n_corners,):
+                raise InputError(
+                    f"'corner_masses' must be one number or {n_corners} values [kg], one per "
+                    f"corner of the mesh (got shape {arr.shape})"
+                )
+            if (arr < 0).any():
+                raise InputError(
+                    f"'corner_masses' must be >= 0 [kg] (got {float(arr.min())!r})"
+                )
+            corners = tuple(float(x) for x in arr)
+        object.__setattr__(self, "corner_masses", corners)
+        object.__setattr__(self, "hub_mass", v.non_negative("hub_mass", self.hub_mass, "kg"))
+        if self.hub is not None:
+            if not isinstance(self.hub, RigidBody):
+                raise InputError(
+                    f"'hub' must be a RigidBody or None (got {type(self.hub).__name__})"
+                )
+            if self.hub_mass != 0.0:
+                raise InputError(
+                    "give either 'hub' (a RigidBody, its mass on the hub node) or 'hub_mass' "
+                    f"[kg], not both (got hub_mass={self.hub_mass!r} with hub {self.hub.name!r})"
+                )
+        normal = web_plane_basis(self.normal)[:, 2]
+        object.__setattr__(self, "normal", tuple(float(x) for x in normal))
+        object.__setattr__(
+            self, "damping_ratio", v.non_negative("damping_ratio", self.damping_ratio)
+        )
+        if not isinstance(self.pretension, bool):
+            raise InputError(f"'pretension' must be True or False (got {self.pretension!r})")
+        masses = self.node_masses()
+        if not np.all(masses > 0.0):
+            k = int(np.argmin(masses))
+            raise InputError(
+                f"'mesh' node {k} ({mesh.node_names[k]!r}) has no mass (threads of zero density "
+                "and no corner or hub mass on it): every node needs mass > 0 [kg]"
+            )
+
+    # -- derived quantities ------------------------------------------------------------------
+
+    def added_masses(self) -> np.ndarray:
+        """Corner and hub masses on every node [kg], shape (n,) (the threads' excluded)."""
+        mesh = self.mesh
+        added = np.zeros(mesh.n_nodes)
+        added[list(mesh.corners)] += np.broadcast_to(self.corner_masses, (len(mesh.corners),))
+        added[mesh.hub] += self.hub_mass if self.hub is None else self.hub.mass
+        return added
+
+    def node_masses(self) -> np.ndarray:
+        """Node masses: the threads lumped half-and-half, plus corner and hub masses [kg]."""
+        return self.mesh.lumped_masses() + self.added_masses()
+
+    @property
+    def total_mass(self) -> float:
+        """Threads, corner masses and hub [kg]."""
+        return float(self.node_masses().sum())
+
+    @property
+    def orbital_rate(self) -> float:
+        """The LVLH frame's rate about the orbit normal at t = 0, |r x v| / r^2 [rad/s]."""
+        r, vel = self.orbit.state()
+        return float(np.linalg.norm(np.cross(r, vel)) / np.dot(r, r))
+
+    @property
+    def inertial_spin_rate(self) -> float:
+        """The web's inertial spin about its normal, spin_rate + n_orb (n . z) [rad/s]."""
+        return self.spin_rate + self.orbital_rate * self.normal[2]
+
+    def plane_basis(self) -> np.ndarray:
+        """Columns: the web's x, y, z axes in inertial components at t = 0 [-]."""
+        r, vel = self.orbit.state()
+        return lvlh_basis(np.asarray(r), np.asarray(vel)) @ web_plane_basis(self.normal)
+
+    def equilibrium(self) -> WebEquilibrium:
+        """The centrifugal equilibrium at the inertial spin rate, hub held (web axes)."""
+        omega = abs(self.inertial_spin_rate)
+        if omega == 0.0:
+            raise InputError(
+                "'spin_rate' must give a non-zero inertial spin for an equilibrium (got "
+                f"spin_rate={self.spin_rate!r} rad/s, cancelling the orbital rate along the "
+                "normal)"
+            )
+        return centrifugal_equilibrium(self.mesh, omega, node_masses=self.added_masses())
+
+    def start_positions(self) -> np.ndarray:
+        """Node positions at t = 0 in the web's axes [m], (n, 3): the equilibrium, or the
+        rest shape (without pretension, or without spin: nothing pulls the net taut)."""
+        if self.pretension and self.inertial_spin_rate != 0.0:
+            return np.array(self.equilibrium().positions)
+        return np.array(self.mesh.positions)
+
+    # -- discretisation ----------------------------------------------------------------------
+
+    def network(self) -> PointMassNetwork:
+        """The point-mass network with the centre of mass on the orbit's initial state.
+
+        Raises:
+            EquilibriumError: with ``pretension``, the equilibrium did not converge.
+        """
+        mesh = self.mesh
+        masses = self.node_masses()
+        local = self.start_positions()
+        local = local - masses @ local / masses.sum()
+        r_c, v_c = (np.asarray(x, dtype=float) for x in self.orbit.state())
+        axes = self.plane_basis()
+        offsets = local @ axes.T  # inertial components
+        spin = self.inertial_spin_rate * axes[:, 2]
+        positions = r_c + offsets
+        velocities = v_c + np.cross(spin, offsets)
+        lowest = float(np.min(np.linalg.norm(positions, axis=1)))
+        if lowest <= self.orbit.body.radius:
+            raise InputError(
+                f"the web reaches below the surface of {self.orbit.body.name} at t = 0: its "
+                f"lowest node is at radius {lowest!r} m, the surface at "
+                f"{self.orbit.body.radius!r} m"
+            )
+        rest = mesh.rest_lengths
+        k = mesh.axial_stiffness / rest
+        i, j = mesh.threads[:, 0], mesh.threads[:, 1]
+        return PointMassNetwork(
+            masses=masses,
+            positions=positions,
+            velocities=velocities,
+            segments=mesh.threads,
+            rest_lengths=rest,
+            stiffness=k,
+            damping=segment_damping(k, masses[i], masses[j], self.damping_ratio),
+            areas=mesh.thread_area,
+            strengths=mesh.thread_strength,
+            mu=self.orbit.mu,
+            chains={},
+            node_names=mesh.node_names,
+        )
+
+    def extra_outputs(self, network: PointMassNetwork, time: np.ndarray, entries: dict) -> dict:
+        """The spin angular momentum: about the centre of mass, sum m (r - r_cm) x (v - v_cm)
+        (the total minus M r_cm x v_cm, without differencing two 1e10 numbers)."""
+        m = network.masses
+        rel = entries["position"][0] - entries["com_position"][0][:, None]
+        rel_v = entries["velocity"][0] - entries["com_velocity"][0][:, None]
+        return {
+            "spin_angular_momentum": (
+                np.einsum("n,tnk->tk", m, np.cross(rel, rel_v)),
+                "kg m^2/s",
+                "angular momentum about the centre of mass, inertial axes",
+                ("time", "xyz"),
+            ),
+        }
+
+
+__all__ = ["WebSystem", "web_plane_basis"]
