@@ -276,3 +276,19 @@ def test_bad_input_is_refused_by_name(leo, mesh):
         WebSystem(leo, weightless, SPIN, hub_mass=1.0)
     with pytest.raises(InputError, match="'corner_masses' must be 0 \\[kg\\]: the mesh has no"):
         WebSystem(leo, weightless, SPIN, corner_masses=1.0)
+
+
+def test_solver_suits_the_spin(leo, mesh):
+    """WebSystem.solver: generalised-alpha at 400 steps per spin period in the rotating
+    frames, RK44 at the threads' axial step in the inertial frame, 100 samples per spin."""
+    system = web(leo, mesh)
+    period = system.spin_period
+    assert period == pytest.approx(2 * math.pi / system.inertial_spin_rate)
+    implicit = system.solver("orbital")
+    assert implicit.method == "GeneralizedAlpha"
+    assert implicit.step == pytest.approx(period / 400)
+    explicit = system.solver("inertial")
+    assert explicit.method == "RK44" and explicit.step < implicit.step
+    assert explicit.output_interval == pytest.approx(period / 100)
+    with pytest.raises(InputError, match="'frame'"):
+        system.solver("rotating")
