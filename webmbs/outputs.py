@@ -18,6 +18,7 @@ import numpy as np
 from webmbs.frames import InertialFrame, OrbitalFrame, lvlh_basis
 from webmbs.model.attitude import angles_from_direction
 from webmbs.model.network import BREAK_PREFIX, PointMassNetwork, segment_damping
+from webmbs.model.robots import RobotPath
 
 Entry = tuple[np.ndarray, str, str, tuple[str, ...]]
 
@@ -262,7 +263,7 @@ def build_outputs(
         np.array([b.mass for b in network.bodies]) if body_masses is None else body_masses,
         (nt, len(network.bodies)),
     )
-    total = (m.sum(axis=1) + body_m.sum(axis=1))[:, None]
+    total = (m.sum(axis=1) + body_m.sum(axis=1) + network.robot_mass)[:, None]
     # the cable streaming past the nodes of a reeled chain moves faster than they do: the
     # momentum (and the centre of mass's velocity) is the material's
     v = v + _material_offsets(network, r, bodies, drives)
@@ -270,6 +271,13 @@ def build_outputs(
     com_v = np.einsum("tn,tnk->tk", m, v) / total
     com_q = np.einsum("tn,tnk->tk", m, q) / total
     com_qd = np.einsum("tn,tnk->tk", m, qd) / total
+    robots = robot_states(network, time, r, v, q, qd)
+    for robot in network.robots:  # robots count in the centre of mass and the momentum
+        rs = robots[robot.name]
+        com = com + robot.mass * rs["position"] / total
+        com_v = com_v + robot.mass * rs["velocity"] / total
+        com_q = com_q + robot.mass * rs["position_q"] / total
+        com_qd = com_qd + robot.mass * rs["velocity_q"] / total
     if network.bodies:
         com = com + np.einsum("tb,tbk->tk", body_m, bodies["position"]) / total
         com_v = com_v + np.einsum("tb,tbk->tk", body_m, bodies["velocity"]) / total
@@ -297,6 +305,11 @@ def build_outputs(
     kinetic = kinetic + body_kinetic
     potential = potential + body_potential
     h = np.einsum("tn,tnk->tk", m, np.cross(r, v)) + body_h
+    for robot in network.robots:
+        rs = robots[robot.name]
+        kinetic = kinetic + 0.5 * robot.mass * np.einsum("tk,tk->t", rs["velocity"], rs["velocity"])
+        potential = potential - network.mu * robot.mass / np.linalg.norm(rs["position"], axis=-1)
+        h = h + robot.mass * np.cross(rs["position"], rs["velocity"])
     if "stator_rate" in torques:
         for k, tq in enumerate(network.torques):
             if tq.counter_inertia is None:
@@ -437,6 +450,7 @@ def build_outputs(
         )
     if network.drives:
         entries.update(_drive_outputs(network, drives, m, body_m))
+    entries.update(_robot_outputs(network, robots))
     for name, chain in network.chains.items():
         seg_of_chain = _chain_segments(network, chain)
         entries.update(
@@ -476,9 +490,9 @@ def _drive_outputs(
     out: dict[str, Entry] = {
         "node_mass": (masses, "kg", "node masses as the reels set them", ("time", "node")),
         "total_mass": (
-            masses.sum(axis=1) + body_masses.sum(axis=1),
+            masses.sum(axis=1) + body_masses.sum(axis=1) + network.robot_mass,
             "kg",
-            "total mass of nodes and bodies (reels included), read back from the engine",
+            "total mass of nodes, bodies (reels included, read back from the engine) and robots",
             ("time",),
         ),
     }
@@ -520,6 +534,68 @@ def _drive_outputs(
             "N",
             "the reel's force on the tether: the brake or tension law's force, or for a "
             "prescribed profile the exit tension the reel must hold",
+            ("time",),
+        )
+    return out
+
+
+def robot_states(
+    network: PointMassNetwork,
+    time: np.ndarray,
+    r: np.ndarray,
+    v: np.ndarray,
+    q: np.ndarray,
+    qd: np.ndarray,
+) -> dict[str, dict[str, np.ndarray]]:
+    """Per robot: its inertial ``position`` [m] and ``velocity`` [m/s], the same in the
+    frame's coordinates (``position_q``, ``velocity_q``), each (nt, 3), and its path
+    sample (:meth:`webmbs.model.robots.RobotPath.sample`): the robot sits at
+    ``(1 - xi) r_a + xi r_b`` and moves at ``(1 - xi) v_a + xi v_b + s' (r_b - r_a) / L``."""
+    out = {}
+    for robot in network.robots:
+        smp = RobotPath.of(robot, network).sample(time)
+        rows = np.arange(len(time))
+        xi = smp["xi"][:, None]
+        rate = (smp["s_rate"] / smp["rest_length"])[:, None]
+        states = {}
+        for name, pos, vel in (("", r, v), ("_q", q, qd)):
+            a, b = pos[rows, smp["node_a"]], pos[rows, smp["node_b"]]
+            va, vb = vel[rows, smp["node_a"]], vel[rows, smp["node_b"]]
+            states[f"position{name}"] = (1.0 - xi) * a + xi * b
+            states[f"velocity{name}"] = (1.0 - xi) * va + xi * vb + rate * (b - a)
+        out[robot.name] = {**states, **smp}
+    return out
+
+
+def _robot_outputs(
+    network: PointMassNetwork, robots: Mapping[str, Mapping[str, np.ndarray]]
+) -> dict[str, Entry]:
+    """Position, velocity, arc length and segment of every robot."""
+    out: dict[str, Entry] = {}
+    for robot in network.robots:
+        rs, name = robots[robot.name], robot.name
+        out[f"robot_position_{name}"] = (
+            rs["position"],
+            "m",
+            f"inertial position of robot {name!r}",
+            ("time", "xyz"),
+        )
+        out[f"robot_velocity_{name}"] = (
+            rs["velocity"],
+            "m/s",
+            f"inertial velocity of robot {name!r} (just before a jump of its crawl velocity)",
+            ("time", "xyz"),
+        )
+        out[f"robot_arc_length_{name}"] = (
+            rs["s"],
+            "m",
+            f"commanded arc length of robot {name!r} along its path, on the rest lengths",
+            ("time",),
+        )
+        out[f"robot_segment_{name}"] = (
+            rs["segment"].astype(float),
+            "-",
+            f"index of the network segment robot {name!r} is on",
             ("time",),
         )
     return out

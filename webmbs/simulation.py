@@ -111,6 +111,9 @@ class Simulation:
         total = net.total_mass
         r = net.masses @ net.positions + sum(b.mass * b.position for b in net.bodies)
         v = net.masses @ net.velocities + sum(b.mass * b.velocity for b in net.bodies)
+        # a robot starts on the first node of its path, moving with it
+        r = r + sum(rb.mass * net.positions[rb.path[0]] for rb in net.robots)
+        v = v + sum(rb.mass * net.velocities[rb.path[0]] for rb in net.robots)
         return r / total, v / total
 
     @property

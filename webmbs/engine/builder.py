@@ -14,7 +14,9 @@ Everything runs in Exudyn's C++ core; nothing here is called per node in the tim
 * orbital frame: the same gravity connectors to a ground point at (-R0, 0, 0), plus one
   ``ObjectGenericODE2`` over all nodes with constant sparse matrices for the centrifugal
   (stiffness -m n^2 in x, y) and Coriolis (gyroscopic damping +-2 m n) terms;
-* Hill frame: only the ``ObjectGenericODE2``, with the linearised field 3 n^2 x, -n^2 z.
+* Hill frame: only the ``ObjectGenericODE2``, with the linearised field 3 n^2 x, -n^2 z;
+* crawling robots: ``ObjectGenericODE2`` objects over the nodes of their path's segments,
+  set once per step by a pre-step hook (:mod:`webmbs.engine.robots`).
 """
 
 from __future__ import annotations
@@ -58,6 +60,7 @@ class BuiltSystem:
     drives: list[Any] = field(default_factory=list)  # engine.drives.DriveRuntime per drive
     stop_reason: list[str] = field(default_factory=list)  # why a hook stopped the run
     step_size: float = 0.0  # the integrator's step [s], set before the run
+    robots: list[Any] = field(default_factory=list)  # engine.robots.RobotRuntime per robot
 
 
 def _tension_only_force(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
@@ -243,6 +246,7 @@ def build(
     only to measure the cost of the symbolic tension-only law (``webmbs bench``).
     """
     from webmbs.engine import drives as drive_engine
+    from webmbs.engine import robots as robot_engine
 
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
@@ -347,6 +351,7 @@ def build(
         )
     drive_segments = {k for drive in network.drives for k in drive.segments}
     runtimes = [drive_engine.add_drive(built, network, drive) for drive in network.drives]
+    built.robots = robot_engine.add_robots(built, network)
     mbs.Assemble()
     keep = []
     for k, c in enumerate(springs if tension_only else []):
@@ -366,4 +371,6 @@ def build(
     built.drives = runtimes
     if runtimes:
         built.pre_step_hooks.append(drive_engine.drive_hook(built, network))
+    if built.robots:
+        built.pre_step_hooks.append(robot_engine.robot_hook(built))
     return built

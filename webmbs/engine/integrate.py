@@ -98,7 +98,8 @@ def _settings(
     # per-body inversion skips the mass of ObjectGenericODE2 (the motor stator node)
     ti.explicit.computeMassMatrixInversePerBody = not has_stator
     ti.newton.useModifiedNewton = True
-    # length drives change node masses between steps; Exudyn must rebuild its mass matrix
+    # length drives and robots change the masses between steps; Exudyn must rebuild its
+    # mass matrix
     ti.reuseConstantMassMatrix = not varying_mass
     ti.newton.relativeTolerance = solver.newton_relative_tolerance
     ti.newton.absoluteTolerance = solver.newton_absolute_tolerance
@@ -191,10 +192,12 @@ def integrate(
         solver,
         end_time,
         n_steps,
-        # motor stators and reel drums are ObjectGenericODE2 masses
+        # motor stators, reel drums and robots are ObjectGenericODE2 masses
         any(n is not None for n in built.stator_nodes)
-        or any(rt.reel_node is not None for rt in built.drives),
-        varying_mass=bool(built.drives),
+        or any(rt.reel_node is not None for rt in built.drives)
+        or bool(built.robots),
+        # length drives move node masses between steps, robots move along segments
+        varying_mass=bool(built.drives) or bool(built.robots),
     )
     built.step_size = h
     mbs = built.mbs

@@ -15,6 +15,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from webmbs.errors import InputError
+from webmbs.model.robots import Robot, check_robots
 
 
 def _frozen(arr: np.ndarray, dtype: type = float) -> np.ndarray:
@@ -253,6 +254,8 @@ class PointMassNetwork:
         torques: torques on bodies (motors).
         cuts: segment cuts during the run (payload releases).
         drives: chains whose free length changes during the run (reels).
+        robots: robots crawling along paths of nodes (:mod:`webmbs.model.robots`); their
+            masses are not in ``masses``.
 
     Segments join *anchors*: index ``i < n_nodes`` is node i, ``n_nodes + k`` is
     attachment point k.
@@ -276,6 +279,7 @@ class PointMassNetwork:
     torques: tuple[BodyTorque, ...] = ()
     cuts: tuple[SegmentCut, ...] = ()
     drives: tuple[LengthDrive, ...] = ()
+    robots: tuple[Robot, ...] = ()
 
     def __post_init__(self) -> None:
         n = len(self.masses)
@@ -347,6 +351,8 @@ class PointMassNetwork:
             raise InputError("'damping' must all be >= 0 [N s/m]")
         if not self.node_names:
             object.__setattr__(self, "node_names", tuple(f"node{i}" for i in range(n)))
+        object.__setattr__(self, "robots", tuple(self.robots))
+        check_robots(self)
         object.__setattr__(
             self, "chains", {k: _frozen(c, np.int64) for k, c in self.chains.items()}
         )
@@ -366,8 +372,13 @@ class PointMassNetwork:
 
     @property
     def total_mass(self) -> float:
-        """Total mass of nodes and bodies [kg]."""
-        return float(self.masses.sum() + sum(b.mass for b in self.bodies))
+        """Total mass of nodes, bodies and robots [kg]."""
+        return float(self.masses.sum() + sum(b.mass for b in self.bodies) + self.robot_mass)
+
+    @property
+    def robot_mass(self) -> float:
+        """Total mass of the robots [kg]."""
+        return float(sum(r.mass for r in self.robots))
 
     def anchor_masses(self) -> np.ndarray:
         """Mass behind every anchor: the node's, or the attachment's body's [kg]."""
