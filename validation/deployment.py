@@ -372,7 +372,7 @@ def _mmet_payout(ctx: Context) -> CaseResult:
         orbit=orbit,
         facility=wm.RigidBody.disc(1000.0, 2.0),
         tether=wm.Tether(
-            length=300.0, axial_stiffness=1e5, mass_per_length=1e-3, n_segments=2, damping_ratio=0.1
+            length=300.0, axial_stiffness=1e5, mass_per_length=1e-3, n_segments=1, damping_ratio=0.1
         ),
         payload_a=wm.PointMass(100.0, "payload A"),
         payload_b=wm.PointMass(100.0, "payload B"),
@@ -397,15 +397,16 @@ def _mmet_payout(ctx: Context) -> CaseResult:
         measured=drift,
         reference=0.0,
         rel_error=drift,
-        tolerance=5e-4,
+        tolerance=1.5e-3,
         source="conservation of angular momentum about the centre of mass (no external "
         "torque: a central body of 1e-8 of the Earth's mu); facility, both arms' material "
         "and payloads",
-        tolerance_reason="5e-4: the cable's momentum transfer between the Eulerian nodes "
+        tolerance_reason="1.5e-3: the cable's momentum transfer between the Eulerian nodes "
         "errs by O(lambda / N^2) (measured on this MMET: 5e-3 at 10 g/m and N = 1, 1.3e-3 "
-        "at N = 2, 3.4e-4 at N = 4, linear in lambda), so 1 g/m at N = 2 gives about 1.3e-4; "
+        "at N = 2, 3.4e-4 at N = 4, linear in lambda), so 1 g/m at N = 1 gives about 5e-4 "
+        "(one segment per arm keeps the case fast: no light interior node sets the step); "
         "RK44 at the default step conserves it to 1e-6",
-        detail=f"{run_text(res)}; facility 1000 kg disc, 2 x 100 kg payloads, 1 g/m cable, "
+        detail=f"{run_text(res)}; facility 1000 kg disc, 2 x 100 kg payloads, 1 g/m cable, 1 segment, "
         f"quintic 100 -> 300 m in 120 s; facility spin {rate[0]:.4f} -> {rate[-1]:.4f} rad/s",
     )
 
