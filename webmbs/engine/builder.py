@@ -54,7 +54,7 @@ class BuiltSystem:
     body_objects: list[int] = field(default_factory=list)  # rigid-body object of every body
     # gravity connector of every node, then of every body (empty in the Hill frame)
     gravity_objects: list[int] = field(default_factory=list)
-    frame_object: int | None = None  # the ObjectGenericODE2 of the frame terms
+    frame_objects: list[int] = field(default_factory=list)  # frame-term object per node
     frame: Any = None
     network: Any = None  # the PointMassNetwork it was built from
     drives: list[Any] = field(default_factory=list)  # engine.drives.DriveRuntime per drive
@@ -109,19 +109,27 @@ def frame_matrices(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> 
 
 def _add_frame_terms(
     mbs: Any, nodes: list[int], masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame
-) -> int:
-    """Centrifugal + Coriolis (and, for Hill, the linear gravity field) as one ODE2 object."""
-    stiffness, damping, load = frame_matrices(masses, ref, frame)
-    return mbs.AddObject(
-        items.ObjectGenericODE2(
-            nodeNumbers=nodes,
-            massMatrix=_sparse([], 3 * len(nodes)),  # the mass is in the ObjectMassPoints
-            stiffnessMatrix=stiffness,
-            dampingMatrix=damping,
-            forceVector=load,
-            visualization=items.VObjectGenericODE2(show=False),
+) -> list[int]:
+    """Centrifugal + Coriolis (and, for Hill, the linear gravity field): one 3-coordinate
+    ObjectGenericODE2 per node. (One object over all nodes would be exact too, but the
+    implicit solver adds its Jacobian as a dense (3n)^2 block: 92 ms per step at 400
+    nodes, against a few ms with per-node objects.)"""
+    objects = []
+    for i, node in enumerate(nodes):
+        stiffness, damping, load = frame_matrices(masses[i : i + 1], ref[i : i + 1], frame)
+        objects.append(
+            mbs.AddObject(
+                items.ObjectGenericODE2(
+                    nodeNumbers=[node],
+                    massMatrix=_sparse([], 3),  # the mass is in the ObjectMassPoint
+                    stiffnessMatrix=stiffness,
+                    dampingMatrix=damping,
+                    forceVector=load,
+                    visualization=items.VObjectGenericODE2(show=False),
+                )
+            )
         )
-    )
+    return objects
 
 
 def _add_rigid_bodies(mbs: Any, network: PointMassNetwork) -> tuple[list[int], list[int]]:
@@ -313,9 +321,9 @@ def build(
                     )
                 )
             )
-    frame_object = None
+    frame_objects = []
     if isinstance(frame, OrbitalFrame):
-        frame_object = _add_frame_terms(mbs, nodes, network.masses, q0, frame)
+        frame_objects = _add_frame_terms(mbs, nodes, network.masses, q0, frame)
 
     built = BuiltSystem(
         sc,
@@ -329,7 +337,7 @@ def build(
         mass_objects=mass_objects,
         body_objects=body_objects,
         gravity_objects=gravity_objects,
-        frame_object=frame_object,
+        frame_objects=frame_objects,
         frame=frame,
         network=network,
     )

@@ -367,13 +367,17 @@ def drive_hook(built: Any, network: PointMassNetwork):
             if built.gravity_objects:
                 gravity = built.gravity_objects[network.n_nodes + b]
                 mbs.SetObjectParameter(gravity, "mass1", float(bodies[b]))
-        if built.frame_object is not None:
+        if built.frame_objects:
             from webmbs.engine.builder import frame_matrices
 
-            stiffness, damping, load = frame_matrices(nodes, built.reference, frame)
-            mbs.SetObjectParameter(built.frame_object, "stiffnessMatrix", stiffness)
-            mbs.SetObjectParameter(built.frame_object, "dampingMatrix", damping)
-            mbs.SetObjectParameter(built.frame_object, "forceVector", load)
+            for i in touched_nodes:
+                obj = built.frame_objects[i]
+                stiffness, damping, load = frame_matrices(
+                    nodes[i : i + 1], built.reference[i : i + 1], frame
+                )
+                mbs.SetObjectParameter(obj, "stiffnessMatrix", stiffness)
+                mbs.SetObjectParameter(obj, "dampingMatrix", damping)
+                mbs.SetObjectParameter(obj, "forceVector", load)
         return None
 
     return hook

@@ -101,6 +101,8 @@ def _settings(
     # length drives and robots change the masses between steps; Exudyn must rebuild its
     # mass matrix
     ti.reuseConstantMassMatrix = not varying_mass
+    # and generalised-alpha's modified Newton needs a fresh Jacobian when the mass changes
+    ti.newton.modifiedNewtonJacUpdatePerStep = varying_mass
     ti.newton.relativeTolerance = solver.newton_relative_tolerance
     ti.newton.absoluteTolerance = solver.newton_absolute_tolerance
     ti.generalizedAlpha.spectralRadius = solver.spectral_radius
