@@ -125,7 +125,8 @@ def _exponential(ctx: Context, c: float, orbits: float) -> list[CaseResult]:
             "1e-3: generalised-alpha at h = T/10000 (second order, numerical damping 0.8 on "
             "the axial mode only) and the tether's axial compliance, strain T/EA < 1e-7; the "
             "rest length follows the profile's piecewise-linear interpolant (error l'' h^2/8 "
-            "= 1e-9 of l). Measured 5e-5 at c = 0.25, 1e-5 at c = 0.5",
+            "= 1e-9 of l). Measured 7.4e-7 at c = 0.25, 5.5e-7 at c = 0.5 (5e-5 and 1e-5 before "
+            "the solver refreshed its Jacobian at every step while the masses change)",
             f"{detail}; max error {err / deg:.2e} deg",
             plot,
         ),
@@ -406,8 +407,9 @@ def _mmet_payout(ctx: Context) -> CaseResult:
         "at N = 2, 3.4e-4 at N = 4, linear in lambda), so 1 g/m at N = 1 gives about 5e-4 "
         "(one segment per arm keeps the case fast: no light interior node sets the step); "
         "RK44 at the default step conserves it to 1e-6",
-        detail=f"{run_text(res)}; facility 1000 kg disc, 2 x 100 kg payloads, 1 g/m cable, 1 segment, "
-        f"quintic 100 -> 300 m in 120 s; facility spin {rate[0]:.4f} -> {rate[-1]:.4f} rad/s",
+        detail=f"{run_text(res)}; facility 1000 kg disc, 2 x 100 kg payloads, 1 g/m cable, "
+        f"1 segment, quintic 100 -> 300 m in 120 s; facility spin {rate[0]:.4f} -> "
+        f"{rate[-1]:.4f} rad/s",
     )
 
 
