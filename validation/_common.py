@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import webmbs as wm
+from webmbs.constants import CentralBody
 from webmbs.frames import lvlh_basis
 from webmbs.model.network import PointMassNetwork
 from webmbs.units import km
@@ -124,3 +125,18 @@ class AxialModeStart:
             + scale * (net.velocities - v_c)
             + np.outer(share * eta_rate, basis[:, 1]),
         )
+
+
+def torque_free_orbit() -> wm.Orbit:
+    """A 7000 km circular orbit about a body of 1e-8 of the Earth's mu: its gravity
+    gradient, (n / Omega)^2 < 1e-9 of a spinning system's dynamics, is negligible."""
+    weak = CentralBody("weak central body", mu=wm.MU_EARTH * 1e-8, radius=1 * km)
+    return wm.Orbit(
+        semi_major_axis=7000 * km,
+        eccentricity=0.0,
+        inclination=0.0,
+        raan=0.0,
+        arg_perigee=0.0,
+        true_anomaly=0.0,
+        body=weak,
+    )

@@ -29,11 +29,10 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
-from _common import ALTITUDE, run_text
+from _common import ALTITUDE, run_text, torque_free_orbit
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.constants import CentralBody
 from webmbs.plotting import compare_plot
 from webmbs.units import deg, km
 from webmbs.validate.case import CaseResult, Context
@@ -203,24 +202,9 @@ def _no_steady_state(ctx: Context) -> list[CaseResult]:
     ]
 
 
-def _torque_free_orbit() -> wm.Orbit:
-    """A 7000 km circular orbit about a body of 1e-8 of the Earth's mu: its gravity
-    gradient, (n / Omega)^2 < 1e-9 of a spinning system's dynamics, is negligible."""
-    weak = CentralBody("weak central body", mu=wm.MU_EARTH * 1e-8, radius=1 * km)
-    return wm.Orbit(
-        semi_major_axis=7000 * km,
-        eccentricity=0.0,
-        inclination=0.0,
-        raan=0.0,
-        arg_perigee=0.0,
-        true_anomaly=0.0,
-        body=weak,
-    )
-
-
 def _spin(ctx: Context, l0: float, l1: float, omega0: float) -> CaseResult:
     """A spinning dumbbell paid out (or reeled in) without torque: Omega l^2 constant."""
-    orbit = _torque_free_orbit()
+    orbit = torque_free_orbit()
     n = orbit.mean_motion
     duration = 3 * 2 * np.pi / 0.03  # about three turns at the mean spin rate
     profile = wm.QuinticLength(l0, l1, 0.0, duration)
@@ -367,7 +351,7 @@ def _retrieval(ctx: Context, orbits: float) -> list[CaseResult]:
 
 def _mmet_payout(ctx: Context) -> CaseResult:
     """An MMET paying both arms out from its spinning facility: spin angular momentum."""
-    orbit = _torque_free_orbit()
+    orbit = torque_free_orbit()
     profile = wm.QuinticLength(100.0, 300.0, 0.0, 120.0)
     mmet = wm.MMET(
         orbit=orbit,

@@ -26,30 +26,15 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
-from _common import run_text
+from _common import run_text, torque_free_orbit
 
 import webmbs as wm
-from webmbs.constants import CentralBody
 from webmbs.plotting import compare_plot
-from webmbs.units import km
 from webmbs.validate.case import CaseResult, Context
 from webmbs.web import WebSystem, square_web, triangular_web, web_from_graph
 
 OMEGA = 1.0  # spin rate [rad/s]
 SOURCE_T = "T(r) = m omega^2 L + lambda omega^2 (L^2 - r^2)/2 (McKenzie 2010, ch. 6)"
-
-
-def _torque_free_orbit() -> wm.Orbit:
-    weak = CentralBody("weak central body", mu=wm.MU_EARTH * 1e-8, radius=1 * km)
-    return wm.Orbit(
-        semi_major_axis=7000 * km,
-        eccentricity=0.0,
-        inclination=0.0,
-        raan=0.0,
-        arg_perigee=0.0,
-        true_anomaly=0.0,
-        body=weak,
-    )
 
 
 def _spin(system: WebSystem, step: float, periods: float = 1.0) -> wm.Results:
@@ -90,7 +75,7 @@ def _radial_tension(ctx: Context) -> list[CaseResult]:
     n, length, tip = 8, 10.0, 0.02
     mesh, _ = _star(4, n, length, tip)
     system = WebSystem(
-        _torque_free_orbit(),
+        torque_free_orbit(),
         mesh,
         spin_rate=OMEGA,
         corner_masses=tip,
@@ -174,7 +159,7 @@ def _same_arm(q: int, outer: int, n: int) -> bool:
 def _square_taut(ctx: Context) -> CaseResult:
     mesh = square_web(20.0, 4, material="dyneema", thread_diameter=0.5e-3)
     system = WebSystem(
-        _torque_free_orbit(),
+        torque_free_orbit(),
         mesh,
         spin_rate=OMEGA,
         corner_masses=1.0,
@@ -201,7 +186,7 @@ def _square_taut(ctx: Context) -> CaseResult:
 def _triangle_slack(ctx: Context) -> CaseResult:
     mesh = triangular_web(14.0, 6, material="dyneema", thread_diameter=0.5e-3)
     system = WebSystem(
-        _torque_free_orbit(), mesh, spin_rate=OMEGA, corner_masses=1.0, damping_ratio=0.05
+        torque_free_orbit(), mesh, spin_rate=OMEGA, corner_masses=1.0, damping_ratio=0.05
     )
     eq = system.equilibrium()
     res = _spin(system, step=1e-4, periods=0.5)
