@@ -245,7 +245,7 @@ class DriveRuntime:
         dv = v[hi] - v[lo]
         dr = np.linalg.norm(r[hi] - r[lo], axis=1, keepdims=True)
         du = (dv - np.sum(dv * u, axis=1, keepdims=True) * u) / dr
-        w = v + d.material_offset(r, rate)  # the stored cable moves with the reel
+        w = v + d.material_offset(r, rate, u)  # the stored cable moves with the reel
         w_b = 0.5 * (v[:-1] + v[1:]) + ((1.0 - s_b) * rate)[:, None] * e
         phi = (lam * rate * (1.0 - s_b))[:, None]
         out[1:] += phi * (w_b - w[1:])

@@ -215,12 +215,15 @@ class LengthDrive:
         u = np.concatenate([e[..., :1, :], e[..., :-1, :] + e[..., 1:, :], e[..., -1:, :]], -2)
         return e, u / np.linalg.norm(u, axis=-1, keepdims=True)
 
-    def material_offset(self, r: np.ndarray, rate: float | np.ndarray) -> np.ndarray:
+    def material_offset(
+        self, r: np.ndarray, rate: float | np.ndarray, tangents: np.ndarray | None = None
+    ) -> np.ndarray:
         """Velocity of the cable streaming past every chain anchor minus the anchor's own,
         ``(1 - i/N) l' u_i`` [m/s], (..., N + 1, 3); zero at the reel, whose stored cable
-        moves with it. ``r``: anchor positions (..., N + 1, 3) [m]; ``rate``: l' [m/s]."""
+        moves with it. ``r``: anchor positions (..., N + 1, 3) [m]; ``rate``: l' [m/s];
+        ``tangents``: the node tangents of :meth:`tangents` if already computed."""
         n = self.n_segments
-        _, u = self.tangents(r)
+        u = self.tangents(r)[1] if tangents is None else tangents
         fraction = 1.0 - np.arange(n + 1) / n
         fraction[0] = 0.0
         return np.asarray(rate, dtype=float)[..., None, None] * fraction[:, None] * u
