@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -18,8 +20,13 @@ def _mmet(orbit, drive=None, psi_rate=0.01):
     return MMET(
         orbit=orbit,
         facility=RigidBody.disc(1000.0, 2.0),
-        tether=wm.Tether(length=1 * km, axial_stiffness=2e5, mass_per_length=2e-3,
-                         n_segments=2, damping_ratio=0.1),
+        tether=wm.Tether(
+            length=1 * km,
+            axial_stiffness=2e5,
+            mass_per_length=2e-3,
+            n_segments=2,
+            damping_ratio=0.1,
+        ),
         payload_a=wm.PointMass(100.0, "A"),
         payload_b=wm.PointMass(100.0, "B"),
         hub_radius=2.0,
@@ -57,10 +64,37 @@ def test_motor_torque_spins_up_the_tethers_and_the_stator_takes_the_reaction(orb
     assert np.all(res["motor_torque"].values == TAU)
 
 
-def test_rigid_bodies_need_the_inertial_frame(orbit):
-    """The orbital frame refuses rigid bodies with a message that says what to use."""
-    with pytest.raises(wm.InputError, match="rigid bodies need the inertial frame"):
-        wm.Simulation(_mmet(orbit), frame="orbital")
+def test_rigid_bodies_in_the_orbital_frame_match_the_inertial_frame(orbit):
+    """A motor-driven MMET tilted 20 deg out of the orbit plane runs the same in the
+    rotating orbital frame as in the inertial frame, with the same RK44 steps.
+
+    Tilted, the facility's spin axis is off the frame's axis and the frame torque
+    -w x I w + w_r x I w_r + I (w_r x W) is about I omega n = 0.02 N m: left out, it would
+    turn the body's rate by ~1e-3 rad/s over the run, 1e4 times the bound below. What is
+    left is the two frames' round-off and RK44's O(h^4) error on different coordinates.
+    """
+    drive = MotorDrive(ConstantTorque(TAU), counter_inertia=STATOR)
+    model = replace(_mmet(orbit, drive), attitude=wm.Attitude(psi_rate=0.01, alpha=0.35))
+    solver = wm.SolverSettings(method="RK44", step=4e-3, output_interval=5.0)
+    runs = [
+        wm.Simulation(model, frame=f, solver=solver).run(duration=60.0)
+        for f in ("inertial", "orbital")
+    ]
+    a, b = runs
+    assert np.allclose(a.time, b.time, rtol=0, atol=1e-9)
+    w_a, w_b = a["body_angular_velocity"].values, b["body_angular_velocity"].values
+    assert np.max(np.abs(w_a - w_a[0])) > 1e-3  # the motor turns it
+    assert np.max(np.abs(w_b - w_a)) < 1e-7
+    assert np.max(np.abs(b["tension"].values - a["tension"].values)) < 1e-6 * np.max(
+        a["tension"].values
+    )
+    assert np.max(np.abs(b["relative_position"].values - a["relative_position"].values)) < 1e-5
+    assert np.max(np.abs(b["stator_rate"].values - a["stator_rate"].values)) < 1e-12
+    # the same angular momentum about the Earth (the one-axis stator's momentum turns with
+    # the tilted rotor without a torque, so it is not conserved; it is the same in both),
+    # to the round-off of forming |H| ~ 6e13 kg m^2/s from 7e6 m positions: 1e-13 |H|
+    h_a, h_b = a["angular_momentum"].values, b["angular_momentum"].values
+    assert np.max(np.abs(h_b - h_a)) < 1e-13 * np.linalg.norm(h_a[0])
 
 
 def test_drive_rejects_bad_input():
@@ -80,8 +114,13 @@ def test_release_at_the_upper_vertical(orbit):
     from webmbs.units import deg
 
     m = _mmet(orbit, psi_rate=0.01)
-    m = MMET(**{**m.__dict__, "attitude": wm.Attitude(psi=-30 * deg, psi_rate=0.01),
-                "releases": (Release("payload_b", angle=0.0),)})
+    m = MMET(
+        **{
+            **m.__dict__,
+            "attitude": wm.Attitude(psi=-30 * deg, psi_rate=0.01),
+            "releases": (Release("payload_b", angle=0.0),),
+        }
+    )
     res = wm.Simulation(m, frame="inertial").run(duration=120.0)
     t_cut = res.metadata["cut_times_s"]["release payload_b"]
     psi_cut = np.interp(t_cut, res.time, res["psi"].values)

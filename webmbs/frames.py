@@ -64,6 +64,16 @@ class InertialFrame:
         """Identity: a relative position [m] and its rate [m/s] in inertial axes."""
         return np.asarray(dq, dtype=float), np.asarray(dqd, dtype=float)
 
+    def attitude_from_inertial(
+        self, t: float, rotation: np.ndarray, omega: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Identity: a body's rotation (body to inertial axes) and angular velocity [rad/s]."""
+        return np.asarray(rotation, dtype=float), np.asarray(omega, dtype=float)
+
+    def bodies_to_inertial(self, t: np.ndarray, bodies: dict) -> dict:
+        """Identity: rigid-body samples are inertial already."""
+        return dict(bodies)
+
 
 @dataclass(frozen=True)
 class OrbitalFrame:
@@ -169,3 +179,33 @@ class OrbitalFrame:
         xd = np.asarray(v_, dtype=float) @ rot_t.T - np.cross(omega, x)
         x[..., 0] -= self.radius
         return x, xd
+
+    def attitude_from_inertial(
+        self, t: float, rotation: np.ndarray, omega: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """A body's rotation matrix (body to frame axes) and its angular velocity relative
+        to the frame [rad/s], in frame axes, from the inertial ones."""
+        rot_t = self._rotation(np.asarray(t, dtype=float))
+        omega_frame = np.array([0.0, 0.0, self.mean_motion])
+        return rot_t.T @ np.asarray(rotation, dtype=float), rot_t.T @ np.asarray(
+            omega, dtype=float
+        ) - omega_frame
+
+    def bodies_to_inertial(self, t: np.ndarray, bodies: dict) -> dict:
+        """Rigid-body samples (``position``, ``velocity`` (nt, b, 3), ``rotation``
+        (nt, b, 3, 3) body to frame, ``angular_velocity`` (nt, b, 3) relative to the frame,
+        frame axes) in inertial coordinates and axes."""
+        if not bodies:
+            return {}
+        t = np.asarray(t, dtype=float)
+        r, vel = self.to_inertial(t, bodies["position"], bodies["velocity"])
+        rot = self._rotation(t)[:, None]  # (nt, 1, 3, 3)
+        omega = np.asarray(bodies["angular_velocity"], dtype=float).copy()
+        omega[..., 2] += self.mean_motion
+        return {
+            **bodies,
+            "position": r,
+            "velocity": vel,
+            "rotation": rot @ np.asarray(bodies["rotation"], dtype=float),
+            "angular_velocity": (rot @ omega[..., None])[..., 0],
+        }

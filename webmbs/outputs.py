@@ -51,22 +51,28 @@ def anchor_states(
     return np.concatenate([q, pos], axis=1), np.concatenate([qd, vel], axis=1)
 
 
+def body_spin_momentum(network: PointMassNetwork, bodies: Mapping[str, np.ndarray]) -> np.ndarray:
+    """Each rigid body's angular momentum about its own centre of mass, R I R^T w
+    [kg m^2/s], inertial axes, shape (nt, b, 3) (inertial samples)."""
+    inertia = np.array([b.inertia for b in network.bodies])  # (b, 3) principal
+    omega_body = np.einsum("tbji,tbj->tbi", bodies["rotation"], bodies["angular_velocity"])
+    return np.einsum("tbij,tbj->tbi", bodies["rotation"], inertia * omega_body)
+
+
 def body_energy_and_momentum(
     network: PointMassNetwork,
     bodies: Mapping[str, np.ndarray],
     masses: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Kinetic energy [J], gravitational energy [J] and angular momentum about the Earth's
-    centre [kg m^2/s] of the rigid bodies (inertial frame), per sample; ``masses`` [kg]
+    centre [kg m^2/s] of the rigid bodies (inertial samples), per sample; ``masses`` [kg]
     (nt, b) if they change (a reel on a body)."""
     if not network.bodies:
         return 0.0, 0.0, 0.0
     m = np.array([b.mass for b in network.bodies]) if masses is None else masses
-    inertia = np.array([b.inertia for b in network.bodies])  # (b, 3) principal
     r, v = bodies["position"], bodies["velocity"]
     omega = bodies["angular_velocity"]
-    omega_body = np.einsum("tbji,tbj->tbi", bodies["rotation"], omega)
-    spin = np.einsum("tbij,tbj->tbi", bodies["rotation"], inertia * omega_body)
+    spin = body_spin_momentum(network, bodies)
     m = np.broadcast_to(m, r.shape[:-1])
     kinetic = 0.5 * np.einsum("tb,tbk,tbk->t", m, v, v) + 0.5 * np.einsum("tbk,tbk->t", omega, spin)
     potential = -network.mu * np.sum(m / np.linalg.norm(r, axis=-1), axis=-1)
@@ -241,8 +247,8 @@ def build_outputs(
             (segment lengths, tension, attitude) are taken from these, which keeps the
             precision of the orbital frame instead of differencing 7e6 m numbers.
         frame: the simulation frame.
-        bodies, torques: rigid-body and motor samples of the engine's trajectory (the
-            inertial frame only).
+        bodies, torques: rigid-body and motor samples of the engine's trajectory (bodies
+            in the simulation frame's coordinates and axes).
         cut_times: when each of the network's cuts happened [s]; a cut segment carries no
             tension from then on.
         reference_rate: rate n [rad/s] of the Jacobi integral E - n H_z.
@@ -254,7 +260,10 @@ def build_outputs(
         masses, body_masses: node and body masses [kg] at every sample, (nt, n) and
             (nt, b), when drives move mass; the network's otherwise.
     """
-    bodies = bodies or {}
+    # the engine's body samples are in the simulation frame; the anchors and the frame
+    # coordinates of the centre of mass use those, energy and momentum the inertial ones
+    bodies_q = bodies or {}
+    bodies = frame.bodies_to_inertial(time, bodies_q)
     torques = torques or {}
     drives = drives or {}
     nt = len(time)
@@ -281,13 +290,14 @@ def build_outputs(
     if network.bodies:
         com = com + np.einsum("tb,tbk->tk", body_m, bodies["position"]) / total
         com_v = com_v + np.einsum("tb,tbk->tk", body_m, bodies["velocity"]) / total
-        com_q, com_qd = com, com_v  # bodies need the inertial frame
+        com_q = com_q + np.einsum("tb,tbk->tk", body_m, bodies_q["position"]) / total
+        com_qd = com_qd + np.einsum("tb,tbk->tk", body_m, bodies_q["velocity"]) / total
     basis = lvlh_basis(com, com_v)
     radius = np.linalg.norm(com, axis=-1)
     frame_rate = np.linalg.norm(np.cross(com, com_v), axis=-1) / radius**2
     in_plane = com @ plane_basis
     theta = theta0 + np.unwrap(np.arctan2(in_plane[:, 1], in_plane[:, 0]))
-    anchor_q, anchor_qd = anchor_states(network, q, qd, bodies)
+    anchor_q, anchor_qd = anchor_states(network, q, qd, bodies_q)
     law = SegmentLaw.of(
         network,
         {k: d["length"] for k, d in drives.items()},
@@ -434,6 +444,12 @@ def build_outputs(
             "rad/s",
             "rigid-body rate about its own z axis",
             ("time", "body"),
+        )
+        entries["body_spin_momentum"] = (
+            body_spin_momentum(network, bodies),
+            "kg m^2/s",
+            "rigid-body angular momentum about its own centre of mass, inertial axes",
+            ("time", "body", "xyz"),
         )
     if torques:
         entries["motor_torque"] = (

@@ -86,12 +86,6 @@ class Simulation:
             )
         self.model = model
         self.network = model.network()
-        if self.network.bodies and frame != "inertial":
-            raise InputError(
-                "rigid bodies need the inertial frame: the rotating frame's fictitious torques "
-                f"on a body are not modelled (got frame {frame!r} for a model with "
-                f"{len(self.network.bodies)} rigid bodies); use frame='inertial'"
-            )
         r_c, v_c = self._com_state()
         if frame == "inertial":
             self.frame: InertialFrame | OrbitalFrame = InertialFrame(mu=self.network.mu)

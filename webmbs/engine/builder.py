@@ -27,7 +27,6 @@ from typing import Any
 import numpy as np
 
 from webmbs.engine._exudyn import CreateSymbolicUserFunction, esym, exu, items
-from webmbs.errors import InputError
 from webmbs.frames import InertialFrame, OrbitalFrame
 from webmbs.model.network import PointMassNetwork
 
@@ -55,6 +54,7 @@ class BuiltSystem:
     # gravity connector of every node, then of every body (empty in the Hill frame)
     gravity_objects: list[int] = field(default_factory=list)
     frame_objects: list[int] = field(default_factory=list)  # frame-term object per node
+    body_frame_objects: list[int] = field(default_factory=list)  # and per body
     frame: Any = None
     network: Any = None  # the PointMassNetwork it was built from
     drives: list[Any] = field(default_factory=list)  # engine.drives.DriveRuntime per drive
@@ -75,13 +75,9 @@ def _sparse(triplets: list[list[float]], size: int) -> Any:
     return mat
 
 
-def frame_matrices(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> tuple:
-    """Stiffness, damping and load of the frame terms for node ``masses`` [kg].
-
-    The object's law is M q'' + D q' + K q = f with q the nodes' *displacements* from their
-    reference coordinates ``ref``, so the part of the load that depends on the reference
-    coordinates goes into f. (Vectorised: the length drives rebuild it every step.)
-    """
+def _frame_triplets(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> tuple:
+    """Stiffness and damping triplets (row, column, value) and the load of the frame terms
+    (see :func:`frame_matrices`)."""
     n = frame.mean_motion
     m = np.asarray(masses, dtype=float)
     size = 3 * len(m)
@@ -104,7 +100,26 @@ def frame_matrices(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> 
             np.concatenate([-2.0 * m * n, 2.0 * m * n]),
         ]
     )
-    return _sparse(k_trip, size), _sparse(d_trip, size), f.tolist()
+    return k_trip, d_trip, f.tolist()
+
+
+def frame_matrices(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> tuple:
+    """Stiffness, damping and load of the frame terms for node ``masses`` [kg].
+
+    The object's law is M q'' + D q' + K q = f with q the nodes' *displacements* from their
+    reference coordinates ``ref``, so the part of the load that depends on the reference
+    coordinates goes into f. (Vectorised: the length drives rebuild it every step.)
+    """
+    k_trip, d_trip, load = _frame_triplets(masses, ref, frame)
+    size = 3 * len(masses)
+    return _sparse(k_trip, size), _sparse(d_trip, size), load
+
+
+def body_frame_matrices(mass: float, ref: np.ndarray, frame: OrbitalFrame) -> tuple:
+    """:func:`frame_matrices` of one rigid body's translation: 6 x 6 over its node's
+    coordinates (3 displacements, 3 rotation parameters; the rotation rows are zero)."""
+    k_trip, d_trip, load = _frame_triplets(np.array([mass]), np.reshape(ref, (1, 3)), frame)
+    return _sparse(k_trip, 6), _sparse(d_trip, 6), [*load, 0.0, 0.0, 0.0]
 
 
 def _add_frame_terms(
@@ -132,25 +147,83 @@ def _add_frame_terms(
     return objects
 
 
-def _add_rigid_bodies(mbs: Any, network: PointMassNetwork) -> tuple[list[int], list[int]]:
-    """Rigid bodies (rotation-vector Lie-group nodes, for explicit and implicit solvers)."""
+def _add_rigid_bodies(
+    mbs: Any, network: PointMassNetwork, frame: InertialFrame | OrbitalFrame
+) -> tuple[list[int], list[int], list[int]]:
+    """Rigid bodies (rotation-vector Lie-group nodes, for explicit and implicit solvers).
+
+    In a rotating frame a body's node holds its position relative to the reference point and
+    its attitude and angular velocity relative to the frame; the frame's terms on it are a
+    6-coordinate ``ObjectGenericODE2`` (translation: as a node's) and a body-fixed torque
+    (:func:`_frame_torque`). Returns the nodes, the bodies and the frame objects."""
     from exudyn.utilities import RigidBodyInertia
 
-    body_nodes, body_objects = [], []
+    body_nodes, body_objects, frame_objects = [], [], []
     for b in network.bodies:
+        q, qd = frame.from_inertial(0.0, b.position, b.velocity)
+        rotation, omega = frame.attitude_from_inertial(0.0, b.rotation, b.angular_velocity)
         inertia = RigidBodyInertia(mass=b.mass, inertiaTensor=np.diag(b.inertia))
         obj = mbs.CreateRigidBody(
             inertia=inertia,
-            referencePosition=b.position.tolist(),
-            referenceRotationMatrix=np.array(b.rotation),
-            initialVelocity=b.velocity.tolist(),
-            initialAngularVelocity=np.array(b.angular_velocity),  # inertial axes
+            referencePosition=np.asarray(q).tolist(),
+            referenceRotationMatrix=rotation,
+            initialVelocity=np.asarray(qd).tolist(),
+            initialAngularVelocity=omega,  # frame axes, relative to the frame
             nodeType=exu.NodeType.RotationRotationVector,
             show=False,
         )
+        node = mbs.GetObject(obj)["nodeNumber"]
         body_objects.append(obj)
-        body_nodes.append(mbs.GetObject(obj)["nodeNumber"])
-    return body_nodes, body_objects
+        body_nodes.append(node)
+        if isinstance(frame, OrbitalFrame):
+            stiffness, damping, load = body_frame_matrices(b.mass, np.asarray(q), frame)
+            frame_objects.append(
+                mbs.AddObject(
+                    items.ObjectGenericODE2(
+                        nodeNumbers=[node],
+                        massMatrix=_sparse([], 6),  # the mass is in the rigid body
+                        stiffnessMatrix=stiffness,
+                        dampingMatrix=damping,
+                        forceVector=load,
+                        visualization=items.VObjectGenericODE2(show=False),
+                    )
+                )
+            )
+            marker = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=obj))
+            mbs.AddLoad(
+                items.LoadTorqueVector(
+                    markerNumber=marker,
+                    bodyFixed=True,
+                    loadVector=[0.0] * 3,
+                    loadVectorUserFunction=_frame_torque(
+                        node, np.array(b.inertia, dtype=float), frame.mean_motion
+                    ),
+                )
+            )
+    return body_nodes, body_objects, frame_objects
+
+
+def _frame_torque(node: int, inertia: np.ndarray, rate: float):
+    """The body-fixed torque that turns Exudyn's Euler equation in frame-relative rates,
+    I w_r' + w_r x I w_r = tau, into the true one, I w' + w x I w = tau with w = w_r + W
+    and W the frame's rate n e_z in body axes (dW/dt = -w_r x W):
+
+        tau_frame = - w x I w + w_r x I w_r + I (w_r x W)
+
+    (body axes, principal inertia ``inertia`` [kg m^2]). It is zero for a body spinning
+    about the frame's axis; one Python call per stage, per body (not per node)."""
+    out = exu.OutputVariableType
+    axis = np.array([0.0, 0.0, rate])
+
+    def torque(mbs: Any, t: float, load: Any) -> list[float]:
+        w_r = np.asarray(mbs.GetNodeOutput(node, out.Coordinates_t))[3:6]
+        rot = np.reshape(mbs.GetNodeOutput(node, out.RotationMatrix), (3, 3))
+        frame_w = rot.T @ axis
+        w = w_r + frame_w
+        tau = -np.cross(w, inertia * w) + np.cross(w_r, inertia * w_r)
+        return (tau + inertia * np.cross(w_r, frame_w)).tolist()
+
+    return torque
 
 
 _NO_POSITION = np.full(3, np.nan)
@@ -172,6 +245,8 @@ def _add_torques(
     functions) measured 10x slower on an MMET with an eclipse switch; rotor and stator
     always get the same torque, so angular momentum stays exact either way."""
     out = exu.OutputVariableType
+    frame = built.frame
+    rotating = isinstance(frame, OrbitalFrame)
     for tq in network.torques:
         axis = np.asarray(tq.axis, dtype=float)
         axis = axis / np.linalg.norm(axis)
@@ -196,15 +271,20 @@ def _add_torques(
 
         def value(t: float, _rotor=rotor, _stator=stator, _axis=axis, _tq=tq) -> float:
             # rotation-vector Lie-group nodes carry the body-axes angular velocity as their
-            # last three velocity coordinates
+            # last three velocity coordinates (relative to a rotating frame: add its rate)
             omega = np.asarray(mbs.GetNodeOutput(_rotor, out.Coordinates_t))[3:6] @ _axis
+            if rotating:
+                rot = np.reshape(mbs.GetNodeOutput(_rotor, out.RotationMatrix), (3, 3))
+                omega += frame.mean_motion * rot[2] @ _axis
             if _stator is not None:
                 omega -= float(np.ravel(mbs.GetNodeOutput(_stator, out.Coordinates_t))[0])
-            position = (
-                np.asarray(mbs.GetNodeOutput(_rotor, out.Position))
-                if _tq.needs_position
-                else _NO_POSITION
-            )
+            position = _NO_POSITION
+            if _tq.needs_position:
+                position = np.asarray(mbs.GetNodeOutput(_rotor, out.Position))
+                if rotating:
+                    position = frame.to_inertial(
+                        np.array([t]), position[None, None], np.zeros((1, 1, 3))
+                    )[0][0, 0]
             return float(_tq.law(t, omega, position))
 
         marker = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=body_objects[tq.body]))
@@ -279,13 +359,7 @@ def build(
         )
         nodes.append(nd)
         markers.append(mbs.AddMarker(items.MarkerNodePosition(nodeNumber=nd)))
-    if network.bodies and isinstance(frame, OrbitalFrame):
-        raise InputError(
-            "rigid bodies need the inertial frame: the rotating frame's fictitious torques on "
-            f"a body are not modelled (got frame {frame.name!r} with {len(network.bodies)} "
-            "rigid bodies); use Simulation(..., frame='inertial')"
-        )
-    body_nodes, body_objects = _add_rigid_bodies(mbs, network)
+    body_nodes, body_objects, body_frame_objects = _add_rigid_bodies(mbs, network, frame)
     for b, local in zip(network.attachment_body, network.attachments, strict=True):
         markers.append(
             mbs.AddMarker(
@@ -338,6 +412,7 @@ def build(
         body_objects=body_objects,
         gravity_objects=gravity_objects,
         frame_objects=frame_objects,
+        body_frame_objects=body_frame_objects,
         frame=frame,
         network=network,
     )

@@ -378,6 +378,16 @@ def drive_hook(built: Any, network: PointMassNetwork):
                 mbs.SetObjectParameter(obj, "stiffnessMatrix", stiffness)
                 mbs.SetObjectParameter(obj, "dampingMatrix", damping)
                 mbs.SetObjectParameter(obj, "forceVector", load)
+        if built.body_frame_objects:
+            from webmbs.engine.builder import body_frame_matrices
+
+            for b in touched_bodies:
+                ref = mbs.GetNodeParameter(built.body_nodes[b], "referenceCoordinates")[:3]
+                obj = built.body_frame_objects[b]
+                stiffness, damping, load = body_frame_matrices(float(bodies[b]), ref, frame)
+                mbs.SetObjectParameter(obj, "stiffnessMatrix", stiffness)
+                mbs.SetObjectParameter(obj, "dampingMatrix", damping)
+                mbs.SetObjectParameter(obj, "forceVector", load)
         return None
 
     return hook
