@@ -158,8 +158,12 @@ def _install_pre_step(built: BuiltSystem, cuts, step: float) -> dict[str, float]
     mbs = built.mbs
     state = {"cut_hook": cut_hook}
 
+    start_of_step = exu.ConfigurationType.StartOfStep
+
     def pre_step(mbs_, t_end: float) -> bool:
-        t = t_end - step
+        # the step's start from Exudyn: after a rejected step it retries a shorter one
+        t = mbs_.systemData.GetTime(start_of_step)
+        built.step_size = t_end - t
         for hold in holds:
             reason = hold(t)
             if reason:
