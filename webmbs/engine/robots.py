@@ -206,9 +206,7 @@ class RobotRuntime:
             )
             damping = _kron(ww, gyro) + (0.0 if damping is None else damping)
             stiffness = (
-                _kron(ww, field_)
-                + _kron(wc, xd * gyro)
-                + (0.0 if stiffness is None else stiffness)
+                _kron(ww, field_) + _kron(wc, xd * gyro) + (0.0 if stiffness is None else stiffness)
             )
         return mass_m, damping, stiffness
 
@@ -219,20 +217,28 @@ class RobotRuntime:
         if not prof.moves:
             return []
         eps = 1e-9 * h
-        times = [tj for tj, _ in prof.jumps if t - eps <= tj < t + h - eps]
+        # (time, node k the robot passes or None): a passing knows its two path steps; they
+        # are not re-derived from s(te), which the bisection may put 1e-15 m past the node
+        events: list[tuple[float, int | None]] = [
+            (tj, None) for tj, _ in prof.jumps if t - eps <= tj < t + h - eps
+        ]
         s0, s1 = prof.state(t)[0], prof.state(t + h)[0]
         cum = path.cumulative
         for k in range(1, len(cum) - 1):
             if s0 < cum[k] <= s1:  # the step that passes the node owns the event
-                times.append(min(max(_time_at(prof, cum[k], t, t + h), t), t + h))
-        out = []
-        for te in sorted(set(times)):
+                events.append((min(max(_time_at(prof, cum[k], t, t + h), t), t + h), k))
+        out: list[tuple[float, int, np.ndarray]] = []
+        rest = path.rest_lengths
+        # a passing before a speed jump at the same time: it takes both changes
+        for te, k in sorted(events, key=lambda e: (e[0], e[1] is None)):
             if out and abs(te - out[-1][0]) <= eps:
                 continue
-            s = prof.state(te)[0]
-            before, _ = path.locate(s, before=True)
-            after, xi = path.locate(s)
-            rest = path.rest_lengths
+            if k is None:
+                s = prof.state(te)[0]
+                before, _ = path.locate(s, before=True)
+                after, xi = path.locate(s)
+            else:
+                before, after, xi = k - 1, k, 0.0
             u_before = prof.speed_before(te) * (x[before + 1] - x[before]) / rest[before]
             u_after = _speed_after(prof, te) * (x[after + 1] - x[after]) / rest[after]
             du = u_after - u_before
