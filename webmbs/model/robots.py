@@ -330,7 +330,11 @@ class WithRobots:
 
     def network(self) -> Any:
         net = self.model.network()
-        return replace(net, robots=(*net.robots, *self.robots))
+        robots = self.robots
+        translate = getattr(self.model, "robot_nodes", None)  # mesh to network indices
+        if translate is not None:
+            robots = tuple(replace(r, path=translate(r.path)) for r in robots)
+        return replace(net, robots=(*net.robots, *robots))
 
     def __getattr__(self, name: str) -> Any:
         if name.startswith("__") or name in ("model", "robots"):

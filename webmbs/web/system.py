@@ -35,11 +35,12 @@ Choices made here:
   (no diagonals, radials or corner tethers: no shear stiffness) with unequal corners has
   no equilibrium the solver finds (:class:`~webmbs.web.EquilibriumError`, measured for
   corners unequal by 1 %), so such a web needs ``pretension=False`` or bracing.
-- **Hub.** A point mass ``hub_mass`` on the hub node, or a :class:`~webmbs.RigidBody`
-  ``hub`` whose *mass* is put on the hub node: its inertia is not modelled. Coupling a rigid
-  hub (threads anchored on its rim, as the MMET's tethers are) is future work; it needs a
-  hub radius, rim attachment points per hub thread with their rest lengths shortened by it,
-  and an equilibrium with the rim points held (the mesh's hub node replaced by them).
+- **Hub.** A point mass ``hub_mass`` on the hub node; or a :class:`~webmbs.RigidBody`
+  ``hub``: with ``hub_radius = 0`` its mass is put on the hub node (its inertia not
+  modelled), with ``hub_radius > 0`` it is a rigid body with the hub threads anchored on its
+  rim (:mod:`webmbs.web.hub`), and ``motor`` (a :class:`~webmbs.model.mmet.MotorDrive`)
+  drives it about the web's normal against its counter-inertia: a spin-up from rest is
+  ``spin_rate=0, pretension=False`` with a motor. Its body axes are the web's axes.
 - **Threads.** Segment stiffness ``E A / L0`` and damping
   :func:`~webmbs.model.network.segment_damping` with the thread's end masses; the engine's
   springs carry tension only. A web has no tether chains, so the results hold no attitude
@@ -57,10 +58,12 @@ from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.frames import lvlh_basis
 from webmbs.model.bodies import RigidBody
+from webmbs.model.mmet import MotorDrive
 from webmbs.model.network import PointMassNetwork, segment_damping
 from webmbs.orbit import Orbit
 from webmbs.solver import SolverSettings, default_solver
 from webmbs.web.equilibrium import WebEquilibrium, centrifugal_equilibrium
+from webmbs.web.hub import check_hub_radius, equivalent_mesh, hub_network, network_path
 from webmbs.web.mesh import WebMesh
 
 
@@ -95,8 +98,10 @@ class WebSystem:
         corner_masses: point masses on the mesh's corner nodes (daughter satellites) [kg],
             >= 0: one number for every corner, or one per corner in ``mesh.corners`` order.
         hub_mass: a point mass on the hub node [kg], >= 0 (only without ``hub``).
-        hub: a rigid hub (the central facility); its mass goes on the hub node, its inertia
-            is not modelled (see the module notes). None: ``hub_mass`` only.
+        hub: a rigid hub (the central facility), see ``hub_radius``. None: ``hub_mass`` only.
+        hub_radius: radius of the rigid hub's rim, where the hub threads are anchored [m],
+            >= 0; 0: the hub's mass sits on the hub node and its inertia is not modelled.
+        motor: the hub's motor (needs a rigid hub with ``hub_radius > 0``), or None.
         normal: the web's normal (its +z) in LVLH components [-]; default the orbit normal.
         damping_ratio: axial damping ratio of every thread, >= 0 [-].
         pretension: start at the centrifugal equilibrium (True) or the rest shape (False).
@@ -111,6 +116,8 @@ class WebSystem:
     normal: tuple[float, float, float] = (0.0, 0.0, 1.0)
     damping_ratio: float = 0.0
     pretension: bool = True
+    hub_radius: float = 0.0
+    motor: MotorDrive | None = None
 
     def __post_init__(self) -> None:
         for name, kind, phrase in [("orbit", Orbit, "an Orbit"), ("mesh", WebMesh, "a WebMesh")]:
@@ -140,9 +147,7 @@ class WebSystem:
                     f"corner of the mesh (got shape {arr.shape})"
                 )
             if (arr < 0).any():
-                raise InputError(
-                    f"'corner_masses' must be >= 0 [kg] (got {float(arr.min())!r})"
-                )
+                raise InputError(f"'corner_masses' must be >= 0 [kg] (got {float(arr.min())!r})")
             corners = tuple(float(x) for x in arr)
         object.__setattr__(self, "corner_masses", corners)
         object.__setattr__(self, "hub_mass", v.non_negative("hub_mass", self.hub_mass, "kg"))
@@ -155,6 +160,24 @@ class WebSystem:
                 raise InputError(
                     "give either 'hub' (a RigidBody, its mass on the hub node) or 'hub_mass' "
                     f"[kg], not both (got hub_mass={self.hub_mass!r} with hub {self.hub.name!r})"
+                )
+        object.__setattr__(self, "hub_radius", v.non_negative("hub_radius", self.hub_radius, "m"))
+        if self.hub_radius > 0.0:
+            if self.hub is None:
+                raise InputError(
+                    "'hub_radius' > 0 needs a rigid 'hub' (a RigidBody) to anchor the threads "
+                    f"on (got hub=None, hub_radius={self.hub_radius!r} m)"
+                )
+            check_hub_radius(mesh, self.hub_radius)
+        if self.motor is not None:
+            if not isinstance(self.motor, MotorDrive):
+                raise InputError(
+                    f"'motor' must be a MotorDrive or None (got {type(self.motor).__name__})"
+                )
+            if self.hub_radius == 0.0:
+                raise InputError(
+                    "'motor' drives a rigid hub: give 'hub' (a RigidBody) and 'hub_radius' > 0 "
+                    f"[m] (got hub_radius={self.hub_radius!r})"
                 )
         normal = web_plane_basis(self.normal)[:, 2]
         object.__setattr__(self, "normal", tuple(float(x) for x in normal))
@@ -186,6 +209,16 @@ class WebSystem:
         return self.mesh.lumped_masses() + self.added_masses()
 
     @property
+    def rigid_hub(self) -> bool:
+        """True if the hub is a rigid body with its threads on its rim."""
+        return self.hub_radius > 0.0
+
+    def robot_nodes(self, path: tuple[int, ...]) -> tuple[int, ...]:
+        """A robot path in mesh node indices as the network's (which, with a rigid hub,
+        has no hub node); :func:`~webmbs.model.robots.with_robots` calls it."""
+        return network_path(self.mesh, path) if self.rigid_hub else tuple(path)
+
+    @property
     def total_mass(self) -> float:
         """Threads, corner masses and hub [kg]."""
         return float(self.node_masses().sum())
@@ -215,7 +248,8 @@ class WebSystem:
                 f"spin_rate={self.spin_rate!r} rad/s, cancelling the orbital rate along the "
                 "normal)"
             )
-        return centrifugal_equilibrium(self.mesh, omega, node_masses=self.added_masses())
+        mesh = equivalent_mesh(self.mesh, self.hub_radius) if self.rigid_hub else self.mesh
+        return centrifugal_equilibrium(mesh, omega, node_masses=self.added_masses())
 
     def start_positions(self) -> np.ndarray:
         """Node positions at t = 0 in the web's axes [m], (n, 3): the equilibrium, or the
@@ -278,6 +312,8 @@ class WebSystem:
                 f"lowest node is at radius {lowest!r} m, the surface at "
                 f"{self.orbit.body.radius!r} m"
             )
+        if self.rigid_hub:
+            return hub_network(self, masses, positions, velocities, axes)
         rest = mesh.rest_lengths
         k = mesh.axial_stiffness / rest
         i, j = mesh.threads[:, 0], mesh.threads[:, 1]
@@ -297,16 +333,31 @@ class WebSystem:
         )
 
     def extra_outputs(self, network: PointMassNetwork, time: np.ndarray, entries: dict) -> dict:
-        """The spin angular momentum: about the centre of mass, sum m (r - r_cm) x (v - v_cm)
-        (the total minus M r_cm x v_cm, without differencing two 1e10 numbers)."""
-        m = network.masses
-        rel = entries["position"][0] - entries["com_position"][0][:, None]
-        rel_v = entries["velocity"][0] - entries["com_velocity"][0][:, None]
+        """The spin angular momentum about the centre of mass of everything: nodes, robots
+        and a rigid hub (its spin I w included), sum m (r - r_cm) x (v - v_cm) (the total
+        minus M r_cm x v_cm, without differencing two 1e10 numbers)."""
+        r_cm, v_cm = entries["com_position"][0], entries["com_velocity"][0]
+
+        def about_cm(m: np.ndarray, r: np.ndarray, vel: np.ndarray) -> np.ndarray:
+            rel, rel_v = r - r_cm[:, None], vel - v_cm[:, None]
+            return np.einsum("n,tnk->tk", m, np.cross(rel, rel_v))
+
+        h = about_cm(network.masses, entries["position"][0], entries["velocity"][0])
+        for robot in network.robots:
+            h = h + about_cm(
+                np.array([robot.mass]),
+                entries[f"robot_position_{robot.name}"][0][:, None],
+                entries[f"robot_velocity_{robot.name}"][0][:, None],
+            )
+        if network.bodies:
+            masses = np.array([b.mass for b in network.bodies])
+            h = h + about_cm(masses, entries["body_position"][0], entries["body_velocity"][0])
+            h = h + entries["body_spin_momentum"][0].sum(axis=1)
         return {
             "spin_angular_momentum": (
-                np.einsum("n,tnk->tk", m, np.cross(rel, rel_v)),
+                h,
                 "kg m^2/s",
-                "angular momentum about the centre of mass, inertial axes",
+                "angular momentum about the centre of mass (nodes, robots, hub), inertial axes",
                 ("time", "xyz"),
             ),
         }

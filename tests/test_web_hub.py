@@ -1,0 +1,117 @@
+"""A web with a rigid, motor-driven hub (the MMET facility): network, equilibrium, spin-up."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import webmbs as wm
+from webmbs.constants import CentralBody
+from webmbs.model.bodies import RigidBody
+from webmbs.model.mmet import ConstantTorque, MotorDrive
+from webmbs.model.robots import Robot, with_robots
+from webmbs.units import km
+from webmbs.web import WebSystem, graph_route, square_web
+
+HUB = RigidBody.disc(20.0, 0.5)
+WEAK = CentralBody("weak", mu=wm.MU_EARTH * 1e-8, radius=1000.0)
+FREE = wm.Orbit(7e6, 0.0, 0.0, 0.0, 0.0, 0.0, body=WEAK)  # gravity ~1e-8 of LEO's
+
+
+def _web(orbit, **kw):
+    mesh = square_web(
+        10.0,
+        kw.pop("divisions", 4),
+        material="dyneema",
+        thread_diameter=1e-3,
+        radials=kw.pop("radials", False),
+    )
+    args = {"spin_rate": 1.0, "corner_masses": 1.0, "hub": HUB, "hub_radius": 0.5}
+    return WebSystem(orbit, mesh, **{**args, **kw})
+
+
+def test_hub_network_books_masses_and_anchors_threads_on_the_rim():
+    """The hub node becomes the body; its threads start on the rim, shorter by r_h."""
+    web = _web(wm.Orbit.circular(altitude=500 * km))
+    net, mesh = web.network(), web.mesh
+    assert net.n_nodes == mesh.n_nodes - 1 and len(net.bodies) == 1
+    assert net.total_mass == pytest.approx(web.total_mass, rel=1e-14)
+    assert np.allclose(np.linalg.norm(net.attachments, axis=1), 0.5)
+    at_rim = net.segments.max(axis=1) >= net.n_nodes
+    assert at_rim.sum() == 4
+    assert np.allclose(net.rest_lengths[at_rim], mesh.rest_lengths[at_rim] - 0.5)
+    body = net.bodies[0]
+    com = (net.masses @ net.positions + body.mass * body.position) / net.total_mass
+    assert np.allclose(com, web.orbit.state()[0], rtol=0, atol=1e-6)
+    assert np.allclose(body.angular_velocity, web.inertial_spin_rate * body.rotation[:, 2])
+
+
+def test_robot_paths_are_translated_and_may_not_cross_the_hub():
+    """Robot paths stay in mesh indices; with_robots maps them past the removed hub node."""
+    web = _web(wm.Orbit.circular(altitude=500 * km))
+    mesh = web.mesh
+    route = graph_route(mesh, mesh.hub + 1, mesh.corners[-1])
+    net = with_robots(web, [Robot("r", 0.5, route, 0.1)]).network()
+    assert net.robots[0].path == tuple(k - (k > mesh.hub) for k in route)
+    assert mesh.node_names[route[0]] == net.node_names[net.robots[0].path[0]]
+    with pytest.raises(wm.InputError, match="may not pass the rigid hub"):
+        with_robots(web, [Robot("r", 0.5, graph_route(mesh, mesh.hub, 0), 0.1)]).network()
+
+
+def test_pretensioned_rigid_hub_web_holds_its_equilibrium():
+    """Started at the equivalent-mesh equilibrium, spinning with the web, the rim threads
+    keep their tension over a spin period (the equivalence is exact for radial hub threads;
+    what moves is the orbital frame's tide, n^2/omega^2 ~ 1e-6, and GA's error)."""
+    web = _web(wm.Orbit.circular(altitude=500 * km), damping_ratio=0.05)
+    res = wm.Simulation(web, frame="orbital", solver=web.solver("orbital")).run(
+        duration=web.spin_period
+    )
+    tension = res["tension"].values
+    assert tension.min() > 0.0
+    assert np.abs(tension - tension[0]).max() < 1e-4 * tension[0].max()
+    hub_rate = res["body_spin_rate"].values[:, 0]
+    assert np.abs(hub_rate - web.inertial_spin_rate).max() < 1e-4
+    h = res["spin_angular_momentum"].values
+    assert np.abs(h - h[0]).max() < 1e-5 * np.linalg.norm(h[0])
+
+
+def test_motor_spins_the_web_up_and_conserves_angular_momentum():
+    """A web spinning slowly (0.3 rad/s, pretensioned) is spun up by the hub motor through
+    its rim threads: the hub leads, the threads lean and carry the torque, the web's rate
+    rises. Rotor + web + stator is a free system, so the spin angular momentum plus the
+    stator's I_s w_s stays what it was (RK44 at the thread step: 1e-6 of the transferred
+    I_s w_s). The torque 0.5 N m is below 4 T r_h = 1.3 N m, the most four rim threads at the
+    start's tension T can pass on; above it the hub would run away from the web.
+    """
+    stator, torque = 50.0, 0.5
+    drive = MotorDrive(ConstantTorque(torque), counter_inertia=stator, update_interval=0.0)
+    web = _web(FREE, divisions=2, radials=True, spin_rate=0.3, damping_ratio=0.2, motor=drive)
+    solver = wm.SolverSettings(method="RK44", step=2e-4, output_interval=1.0)
+    sim = wm.Simulation(web, frame="inertial", solver=solver)
+    res = sim.run(duration=30.0)
+    h = res["spin_angular_momentum"].values[:, 2] + stator * res["stator_rate"].values[:, 0]
+    transferred = stator * abs(res["stator_rate"].values[-1, 0])
+    assert transferred == pytest.approx(torque * res.time[-1], rel=1e-9)
+    assert np.abs(h - h[0]).max() < 1e-6 * transferred
+    # the web itself (nodes) takes the momentum, not just the hub: I_web dw ~ tau t
+    web_h = res["spin_angular_momentum"].values[:, 2] - res["body_spin_momentum"].values[:, 0, 2]
+    assert web_h[-1] - web_h[0] > 0.8 * transferred
+    # threads anchored on the rim carry it: at every sample at least two are taut (under
+    # the torque the lagging radials may go slack)
+    rim = sim.network.segments.max(axis=1) >= sim.network.n_nodes
+    assert ((res["tension"].values[:, rim] > 0.0).sum(axis=1) >= 2).all()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"hub": None, "hub_mass": 5.0}, "'hub_radius' > 0 needs a rigid 'hub'"),
+        ({"hub_radius": 3.0}, "'hub_radius' must be shorter than every thread"),
+        ({"hub_radius": -1.0}, "'hub_radius' must be >= 0"),
+        ({"hub_radius": 0.0, "motor": MotorDrive(ConstantTorque(1.0), 1.0)}, "'motor' drives"),
+        ({"motor": 3.0}, "'motor' must be a MotorDrive"),
+    ],
+)
+def test_hub_input_errors_name_the_argument(kwargs, message):
+    with pytest.raises(wm.InputError, match=message):
+        _web(wm.Orbit.circular(altitude=500 * km), **kwargs)
