@@ -1,10 +1,13 @@
 """Four robots crawling on a spinning square web: symmetric and asymmetric paths.
 
-A 20 m Dyneema web (10 x 10 cells, 121 nodes) with 2 kg corner satellites and a 10 kg hub
-spins at 0.5 rad/s. Four 0.5 kg robots start at the hub and crawl at 0.1 m/s toward the
-four corners (symmetric), or all four toward one corner (asymmetric). The robots' inertia
+A 20 m Dyneema web (10 x 10 cells, 121 nodes; 6 x 6 with --quick) with 2 kg corner
+satellites and a 10 kg hub spins at 0.5 rad/s. Four 0.5 kg robots start at the hub and
+crawl at 0.1 m/s toward the four corners (symmetric), or all four toward one corner
+(asymmetric). The robots' inertia
 and drive reaction act on the web (``webmbs.engine.robots``); the script writes the
-centre-of-mass offset from the hub and the stability verdict of each case.
+centre-of-mass offset from the hub and the stability verdict of each case. The robots'
+loads slacken the light net around their paths, so it runs RK44 at the threads' step
+(``WebSystem.solver(slack=True)``).
 
 python models/web_robots.py [--quick] [--out DIR]
 """
@@ -19,7 +22,7 @@ from webmbs.web.stability import web_stability
 
 args = script_args(__doc__)
 
-mesh = square_web(20.0, 10, material="dyneema", thread_diameter=0.5e-3)
+mesh = square_web(20.0, 6 if args.quick else 10, material="dyneema", thread_diameter=0.5e-3)
 web = WebSystem(
     wm.Orbit.circular(altitude=500 * km),
     mesh,
@@ -37,11 +40,12 @@ cases = {
         for k in range(4)
     ],
 }
-duration = (0.2 if args.quick else 4.0) * period
+duration = (0.1 if args.quick else 4.0) * period
 curves, rows = [], []
 for name, robots in cases.items():
     model = with_robots(web, robots)
-    sim = wm.Simulation(model, frame="orbital", solver=web.solver("orbital"))
+    # the robots slacken the light net around their paths: RK44 (WebSystem.solver notes)
+    sim = wm.Simulation(model, frame="orbital", solver=web.solver("orbital", slack=True))
     res = sim.run(duration=duration)
     st = web_stability(res, sim.network.masses, mesh.hub, areas=mesh.thread_area)
     rows.append(

@@ -636,4 +636,5 @@ def describe_network(network: PointMassNetwork) -> dict[str, Any]:
         "total_mass_kg": network.total_mass,
         "mu_m3_s2": network.mu,
         "node_names": list(network.node_names),
+        "body_names": [b.name for b in network.bodies],
     }

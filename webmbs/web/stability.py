@@ -81,7 +81,7 @@ class WebStability:
 def web_stability(
     results: Results,
     masses: np.ndarray,
-    hub: int,
+    hub: int | str,
     *,
     areas: np.ndarray | None = None,
     offset_fraction: float = 0.1,
@@ -92,7 +92,8 @@ def web_stability(
     Args:
         results: a run's results (``position``, ``velocity``, ``tension``).
         masses: node masses [kg], shape (n,) (the network's ``masses``).
-        hub: index of the hub node (left out of the web's centre of mass).
+        hub: index of the hub node (left out of the web's centre of mass), or the name of
+            the rigid body that is the hub (``WebSystem(hub=..., hub_radius > 0)``).
         areas: thread cross-section areas [m^2] for the peak stress, or None.
         offset_fraction: largest centre-of-mass offset, as a fraction of the web's size.
         max_slack_time: longest time a thread may stay slack [s]; default a quarter of the
@@ -106,13 +107,22 @@ def web_stability(
         raise InputError(
             f"'masses' must have one entry per node, shape ({r.shape[1]},) (got {masses.shape})"
         )
-    hub = v.integer_at_least("hub", hub, 0)
-    if hub >= r.shape[1]:
-        raise InputError(f"'hub' must index the {r.shape[1]} nodes (got {hub})")
+    if isinstance(hub, str):
+        names = results.metadata.get("network", {}).get("body_names", [])
+        if hub not in names:
+            raise InputError(f"'hub' must name one of the run's rigid bodies {names} (got {hub!r})")
+        b = names.index(hub)
+        hub_r = np.asarray(results["body_position"].values, dtype=float)[:, b : b + 1]
+        web = np.ones(r.shape[1], dtype=bool)
+    else:
+        hub = v.integer_at_least("hub", hub, 0)
+        if hub >= r.shape[1]:
+            raise InputError(f"'hub' must index the {r.shape[1]} nodes (got {hub})")
+        hub_r = r[:, hub : hub + 1]
+        web = np.arange(r.shape[1]) != hub
     offset_fraction = v.positive("offset_fraction", offset_fraction)
-    web = np.arange(r.shape[1]) != hub
     m = masses[web]
-    rel = r - r[:, hub : hub + 1]  # from the hub
+    rel = r - hub_r  # from the hub
     com = np.einsum("n,tnk->tk", m, rel[:, web]) / m.sum()
     com_v = np.einsum("n,tnk->tk", m, vel[:, web]) / m.sum()
     d = rel[:, web] - com[:, None]

@@ -57,7 +57,7 @@ from webmbs.errors import InputError
 from webmbs.model.network import BREAK_PREFIX
 from webmbs.results import atomic_write
 from webmbs.simulation import Simulation
-from webmbs.solver import AXIAL_STEP_FACTOR, SolverSettings
+from webmbs.solver import SolverSettings
 from webmbs.web.equilibrium import EquilibriumError
 from webmbs.web.stability import WebStability, web_stability
 
@@ -300,13 +300,7 @@ def explicit_solver(
             h omega = 2.83 (default 3: h omega_max = 1.5).
         samples_per_spin: stored samples per spin period, >= 4.
     """
-    factor = v.in_range("step_factor", step_factor, 0.0, 2.8 / AXIAL_STEP_FACTOR, low_open=True)
-    samples = v.integer_at_least("samples_per_spin", samples_per_spin, 4)
-    omega_max = float(model.network().highest_axial_frequency())
-    interval = float(model.spin_period) / samples
-    step = interval if omega_max <= 0.0 else min(interval, factor * AXIAL_STEP_FACTOR / omega_max)
-    step = interval / math.ceil(interval / step - 1e-9)
-    return SolverSettings(method="RK44", step=step, output_interval=interval)
+    return model.solver(slack=True, step_factor=step_factor, samples_per_spin=samples_per_spin)
 
 
 def stability_sweep(

@@ -49,6 +49,7 @@ Choices made here:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -61,7 +62,7 @@ from webmbs.model.bodies import RigidBody
 from webmbs.model.mmet import MotorDrive
 from webmbs.model.network import PointMassNetwork, segment_damping
 from webmbs.orbit import Orbit
-from webmbs.solver import SolverSettings, default_solver
+from webmbs.solver import AXIAL_STEP_FACTOR, SolverSettings, default_solver
 from webmbs.web.equilibrium import WebEquilibrium, centrifugal_equilibrium
 from webmbs.web.hub import check_hub_radius, equivalent_mesh, hub_network, network_path
 from webmbs.web.mesh import WebMesh
@@ -263,24 +264,47 @@ class WebSystem:
         """Period of the inertial spin, 2 pi / |omega| [s]."""
         return 2.0 * np.pi / abs(self.inertial_spin_rate)
 
-    def solver(self, frame: str = "orbital", steps_per_spin: int = 400) -> SolverSettings:
-        """Integrator settings that suit a spinning web, 100 samples per spin period.
+    def solver(
+        self,
+        frame: str = "orbital",
+        steps_per_spin: int = 400,
+        *,
+        slack: bool = False,
+        step_factor: float = 3.0,
+        samples_per_spin: int = 100,
+    ) -> SolverSettings:
+        """Integrator settings that suit a spinning web, ``samples_per_spin`` samples per spin.
 
-        Orbital or Hill frame: generalised-alpha with ``steps_per_spin`` steps per spin
-        period. Measured on the 20 m, 8 x 8 Dyneema web of ``models/square_web_spin.py``:
-        at 400 steps per spin its spin rate and peak tension match RK44 at the axial step
-        (5.7e-5 s, 44 times the cost) to 1e-5 over half a spin. Inertial frame: RK44 at the
-        step of the stiffest thread (``webmbs.solver.default_solver``), where
-        generalised-alpha would leak 7e6 m coordinates' error into the motion.
+        - A taut web (``slack=False``) in the orbital or Hill frame: generalised-alpha with
+          ``steps_per_spin`` steps per spin period. Measured on the 20 m, 8 x 8 Dyneema web
+          of ``models/square_web_spin.py``: at 400 steps per spin its spin rate and peak
+          tension match RK44 at the axial step (5.7e-5 s, 44 times the cost) to 1e-5 over
+          half a spin.
+        - A web whose threads go slack (robots, asymmetry, a start from the rest shape):
+          ``slack=True``, RK44 at ``step_factor`` times the axial step ``0.5 / omega_max``
+          (default h omega_max = 1.5; RK4 is stable to 2.83). Generalised-alpha at 400 and
+          4000 steps per spin measured wrong there: a 4 x 4 web with a 20 g robot collapsed
+          (90 % slack, 650 N) where RK44 at 1x and 4x the axial step agreed to 3 digits
+          (0.041 m offset, 5.03 N), and it took 7-12 Newton iterations per step.
+        - The inertial frame: RK44 at the axial step (``webmbs.solver.default_solver``),
+          where generalised-alpha would leak 7e6 m coordinates' error into the motion.
         """
         v.one_of("frame", frame, ("orbital", "hill", "inertial"))
         steps = v.integer_at_least("steps_per_spin", steps_per_spin, 20)
-        interval = self.spin_period / 100.0
-        if frame == "inertial":
-            step = default_solver(
-                self.network().highest_axial_frequency(), self.orbit.period, frame
-            ).step
-            step = interval / max(1, round(interval / step))
+        samples = v.integer_at_least("samples_per_spin", samples_per_spin, 4)
+        factor = v.in_range(
+            "step_factor", step_factor, 0.0, 2.8 / AXIAL_STEP_FACTOR, low_open=True
+        )
+        if not isinstance(slack, bool):
+            raise InputError(f"'slack' must be True or False (got {slack!r})")
+        interval = self.spin_period / samples
+        if frame == "inertial" or slack:
+            omega_max = self.network().highest_axial_frequency()
+            if frame == "inertial" and not slack:
+                step = default_solver(omega_max, self.orbit.period, frame).step
+            else:
+                step = factor * AXIAL_STEP_FACTOR / omega_max if omega_max > 0 else interval
+            step = interval / max(1, math.ceil(interval / min(step, interval) - 1e-9))
             return SolverSettings(method="RK44", step=step, output_interval=interval)
         step = self.spin_period / steps
         return SolverSettings(

@@ -1,0 +1,82 @@
+"""A Furoshiki-sized triangular web: a mother hub, three daughter satellites, one robot.
+
+JAXA/ISAS's Furoshiki experiment (sounding rocket S-310-36, 2006) spread a triangular net
+from a mother spacecraft with three daughters on its corners, and a crawling robot ("Roby",
+at most 0.5 kg) moved on it. This model: a 14 m equilateral Dyneema net (0.5 mm threads,
+6 divisions per edge, radial threads from the hub to the corners), three 1 kg daughters, a
+20 kg mother as a rigid hub (a 0.3 m disc with the hub threads on its rim), spinning at
+1 rad/s on a 350 km orbit (orbital frame), pretensioned at its centrifugal equilibrium.
+The 0.5 kg robot crawls at 0.05 m/s along the grid from a node next to the hub to a corner.
+
+The triangular lattice does not pretension cleanly by spinning (McKenzie 2010, ch. 6): the
+threads across the corners' load go slack, so the run uses RK44 at the threads' step
+(``WebSystem.solver(slack=True)``). The script writes the stability metrics and verdict,
+the web as PLY, and the results.
+
+python models/triangular_web_furoshiki.py [--quick] [--out DIR]
+"""
+
+import numpy as np
+
+import webmbs as wm
+from webmbs.model.bodies import RigidBody
+from webmbs.model.robots import Robot, with_robots
+from webmbs.plotting import compare_plot
+from webmbs.results import atomic_write
+from webmbs.scripting import script_args
+from webmbs.units import km
+from webmbs.web import WebSystem, graph_route, to_trimesh, triangular_web
+from webmbs.web.stability import web_stability
+
+args = script_args(__doc__)
+
+mesh = triangular_web(14.0, 6, material="dyneema", thread_diameter=0.5e-3, radials=True)
+web = WebSystem(
+    wm.Orbit.circular(altitude=350 * km),
+    mesh,
+    spin_rate=1.0,  # [rad/s] relative to the orbital frame
+    corner_masses=1.0,  # the daughters [kg]
+    hub=RigidBody.disc(20.0, 0.3, name="mother"),
+    hub_radius=0.3,
+    damping_ratio=0.05,
+)
+# the robot starts on the hub's grid neighbour nearest corner 0 (the hub node is the
+# mother's body) and crawls the grid threads to that corner
+corner = mesh.positions[mesh.corners[0]]
+around = {int(j) for pair in mesh.threads for j in pair if mesh.hub in pair} - {mesh.hub}
+start = min(around - set(mesh.corners), key=lambda j: np.linalg.norm(mesh.positions[j] - corner))
+route = graph_route(mesh, start, mesh.corners[0])
+robot = Robot("roby", 0.5, route, speed=0.05, acceleration=0.05, start_time=1.0)
+model = with_robots(web, [robot])
+period = web.spin_period
+sim = wm.Simulation(model, frame="orbital", solver=web.solver("orbital", slack=True))
+results = sim.run(duration=(0.1 if args.quick else 2.0) * period)
+stability = web_stability(results, sim.network.masses, "mother", areas=mesh.thread_area)
+print(
+    f"{mesh.n_nodes} mesh nodes, {mesh.n_threads} threads; {results.metadata['steps']} steps "
+    f"in {results.metadata['wall_time_s']:.1f} s"
+)
+print(
+    f"spin {stability.spin_rate[0]:.4f} -> {stability.spin_rate[-1]:.4f} rad/s; CoM offset "
+    f"{stability.com_offset_in_plane.max():.3g} m in plane, slack "
+    f"{stability.slack_fraction.max():.1%}, peak tension {stability.peak_tension.max():.3g} N"
+)
+print(f"verdict: {'stable' if stability.stable else 'unstable'} ({stability.reason})")
+t = results.time / period
+path = compare_plot(
+    args.out / "triangular_web_furoshiki.png",
+    "Furoshiki-sized triangular web with a crawling robot",
+    [
+        (t, stability.com_offset_in_plane, "CoM offset from the mother, in plane [m]"),
+        (t, stability.slack_fraction, "fraction of slack threads"),
+    ],
+    "time [spin periods]",
+    "",
+)
+hub = results["body_position"].values[-1, 0]
+nodes = results["position"].values[-1] - hub
+positions = [*nodes[: mesh.hub], [0.0, 0.0, 0.0], *nodes[mesh.hub :]]  # mesh order
+ply = to_trimesh(mesh, positions).export(file_type="ply")
+atomic_write(args.out / "triangular_web_furoshiki.ply", lambda fh: fh.write(ply))
+results.save(args.out / "triangular_web_furoshiki.npz")
+print(f"wrote {path}, {args.out / 'triangular_web_furoshiki.ply'}")
