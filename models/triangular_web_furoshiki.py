@@ -51,7 +51,10 @@ model = with_robots(web, [robot])
 period = web.spin_period
 sim = wm.Simulation(model, frame="orbital", solver=web.solver("orbital", slack=True))
 results = sim.run(duration=(0.1 if args.quick else 2.0) * period)
-stability = web_stability(results, sim.network.masses, "mother", areas=mesh.thread_area)
+# the lattice leaves threads slack at its equilibrium: judge the threads taut at t = 0
+stability = web_stability(
+    results, sim.network.masses, "mother", areas=mesh.thread_area, taut_at_start_only=True
+)
 print(
     f"{mesh.n_nodes} mesh nodes, {mesh.n_threads} threads; {results.metadata['steps']} steps "
     f"in {results.metadata['wall_time_s']:.1f} s"

@@ -87,6 +87,18 @@ def test_long_slack_fails_the_verdict_short_slack_does_not():
     assert st.as_results()["slack_fraction"].values.max() == pytest.approx(1 / 12)
 
 
+def test_threads_slack_from_the_start_can_be_left_out_of_the_slack_rule():
+    """A thread slack at t = 0 (a triangular mesh's equilibrium) and for the whole run fails
+    the default rule, and passes with taut_at_start_only; the slack fraction still counts it."""
+    always, masses = spinning_ring(slack_window=(0.0, 1e9))
+    assert not web_stability(always, masses, hub=0).stable
+    st = web_stability(always, masses, hub=0, taut_at_start_only=True)
+    assert st.stable and "taut at t = 0" in st.rule
+    assert st.slack_fraction.max() == pytest.approx(1 / 12)
+    late, _ = spinning_ring(slack_window=(2.0, 7.0))  # taut at t = 0, then slack for 5 s
+    assert not web_stability(late, masses, hub=0, taut_at_start_only=True).stable
+
+
 def test_bad_arguments_are_named():
     """Wrong mass shapes and hub indices get errors naming the argument."""
     res, masses = spinning_ring()

@@ -39,6 +39,9 @@ class BenchCase:
     frame: str = "orbital"
     tension_only: bool = True
     target_wall_s: float | None = None  # issue 2 targets: dumbbell 0.05 s/orbit, tether 5 s
+    spins: float | None = None  # a web's run in its spin periods (instead of ``orbits``)
+    slack: bool = False  # a web: WebSystem.solver(slack=True) (RK44) instead of its default
+    repeat: int | None = None  # fewer repeats than the run's for the long cases
 
 
 def dumbbell() -> wm.TetherSystem:
@@ -128,6 +131,48 @@ def _deploy_chain(reeled: bool) -> wm.TetherSystem:
     )
 
 
+def web_400(n_robots: int = 0):
+    """20 m square Dyneema web (0.5 mm), 19 x 19 cells (401 nodes, 764 threads), 2 kg
+    corners, 10 kg hub, 0.5 rad/s on a 500 km orbit; ``n_robots`` 0.5 kg robots crawling at
+    0.1 m/s from the hub toward the corners (symmetric)."""
+    return _web(19, n_robots)
+
+
+def _web(divisions: int, n_robots: int):
+    from webmbs.model.robots import Robot, with_robots
+    from webmbs.web import WebSystem, graph_route, square_web
+
+    mesh = square_web(20.0, divisions, material="dyneema", thread_diameter=0.5e-3)
+    web = WebSystem(
+        wm.Orbit.circular(altitude=500 * km),
+        mesh,
+        spin_rate=0.5,
+        corner_masses=2.0,
+        hub_mass=10.0,
+        damping_ratio=0.05,
+    )
+    if not n_robots:
+        return web
+    routes = [graph_route(mesh, mesh.hub, c) for c in mesh.corners]
+    robots = [
+        Robot(f"r{k}", 0.5, routes[k % 4], speed=0.1, acceleration=0.02) for k in range(n_robots)
+    ]
+    return with_robots(web, robots)
+
+
+def _robot_case(n: int) -> BenchCase:
+    return BenchCase(
+        f"web_121_nodes_{n}_robots_0.05_spin",
+        f"10 x 10 web (121 nodes) with {n} crawling robots, RK44 at the threads' step "
+        "(robots slacken the net), 0.05 spin: the cost of the robots' pre-step and masses",
+        lambda n=n: _web(10, n),
+        0.0,
+        spins=0.05,
+        slack=True,
+        repeat=1,
+    )
+
+
 CASES = (
     BenchCase(
         "dumbbell_10_orbits",
@@ -183,6 +228,26 @@ CASES = (
         lambda: _deploy_chain(False),
         1.0,
     ),
+    BenchCase(
+        "web_400_nodes_1_spin",
+        "401-node square web spinning taut at its centrifugal equilibrium, orbital frame, "
+        "generalised-alpha at 400 steps per spin, one spin period (12.6 s)",
+        web_400,
+        0.0,
+        spins=1.0,
+        repeat=1,
+    ),
+    BenchCase(
+        "web_400_nodes_4_robots_0.02_spin",
+        "the same web with 4 robots crawling, RK44 at the threads' step (robots slacken "
+        "the net; generalised-alpha is wrong there), 0.02 spin; wall_per_spin_s extrapolates",
+        lambda: web_400(4),
+        0.0,
+        spins=0.02,
+        slack=True,
+        repeat=1,
+    ),
+    *(_robot_case(n) for n in (0, 1, 4, 16)),
 )
 
 
@@ -200,8 +265,17 @@ def _scipy_baseline(sim_time: float) -> float:
 
 def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     """Best of ``repeat`` runs of one case, with the scipy baseline of the same duration."""
-    sim = wm.Simulation(case.build(), frame=case.frame)
-    duration = case.orbits * sim.orbit_period
+    model = case.build()
+    if case.spins is None:  # a tether: the package's default solver, a time in orbits
+        spin_period = None
+        sim = wm.Simulation(model, frame=case.frame)
+        duration = case.orbits * sim.orbit_period
+    else:  # a web: its own solver, a time in spin periods
+        spin_period = model.spin_period
+        solver = model.solver(case.frame, slack=case.slack)
+        sim = wm.Simulation(model, frame=case.frame, solver=solver)
+        duration = case.spins * spin_period
+    repeat = repeat if case.repeat is None else min(repeat, case.repeat)
     best = None
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -233,6 +307,8 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
         "n_nodes": sim.network.n_nodes,
         "n_segments": sim.network.n_segments,
         "target_wall_s": case.target_wall_s,
+        "spin_period_s": spin_period,
+        "wall_per_spin_s": None if spin_period is None else traj.wall_time * spin_period / sim_time,
     }
     out["within_target"] = (
         None if case.target_wall_s is None else traj.wall_time <= case.target_wall_s

@@ -86,6 +86,7 @@ def web_stability(
     areas: np.ndarray | None = None,
     offset_fraction: float = 0.1,
     max_slack_time: float | None = None,
+    taut_at_start_only: bool = False,
 ) -> WebStability:
     """Stability metrics and verdict of a web run.
 
@@ -96,6 +97,9 @@ def web_stability(
             the rigid body that is the hub (``WebSystem(hub=..., hub_radius > 0)``).
         areas: thread cross-section areas [m^2] for the peak stress, or None.
         offset_fraction: largest centre-of-mass offset, as a fraction of the web's size.
+        taut_at_start_only: judge only the threads taut at t = 0 by ``max_slack_time`` (a
+            mesh whose equilibrium leaves threads slack, as a triangular one does); the
+            ``slack_fraction`` series still counts every thread.
         max_slack_time: longest time a thread may stay slack [s]; default a quarter of the
             initial spin period (the web's rate at t = 0).
     """
@@ -141,11 +145,15 @@ def web_stability(
     if max_slack_time is None:
         max_slack_time = 0.25 * 2.0 * np.pi / max(abs(float(spin[0])), 1e-300)
     max_slack_time = v.positive("max_slack_time", max_slack_time, "s")
-    longest = _longest_run(results.time, slack)
+    if not isinstance(taut_at_start_only, bool):
+        raise InputError(f"'taut_at_start_only' must be True or False (got {taut_at_start_only!r})")
+    judged = ~slack[0] if taut_at_start_only else np.ones(slack.shape[1], dtype=bool)
+    longest = _longest_run(results.time, slack[:, judged]) if judged.any() else 0.0
     limit = offset_fraction * size
     rule = (
         f"stable if |CoM - hub| in plane and along the normal each stay <= {offset_fraction:g} "
-        f"x web size ({limit:.4g} m) and no thread stays slack longer than "
+        f"x web size ({limit:.4g} m) and no thread"
+        f"{' taut at t = 0' if taut_at_start_only else ''} stays slack longer than "
         f"{max_slack_time:.4g} s"
     )
     reasons = []
