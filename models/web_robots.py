@@ -16,21 +16,14 @@ import webmbs as wm
 from webmbs.model.robots import Robot, with_robots
 from webmbs.plotting import compare_plot
 from webmbs.scripting import script_args
-from webmbs.units import km
-from webmbs.web import WebSystem, graph_route, square_web
+from webmbs.web import graph_route
+from webmbs.web.reference import reference_web
 from webmbs.web.stability import web_stability
 
 args = script_args(__doc__)
 
-mesh = square_web(20.0, 6 if args.quick else 10, material="dyneema", thread_diameter=0.5e-3)
-web = WebSystem(
-    wm.Orbit.circular(altitude=500 * km),
-    mesh,
-    spin_rate=0.5,
-    corner_masses=2.0,
-    hub_mass=10.0,
-    damping_ratio=0.05,
-)
+web = reference_web(6 if args.quick else 10)
+mesh = web.mesh
 period = web.spin_period
 routes = [graph_route(mesh, mesh.hub, corner) for corner in mesh.corners]
 cases = {

@@ -17,26 +17,18 @@ python models/web_stability_crawl_speed.py [--quick] [--out DIR]
 
 import time
 
-import webmbs as wm
 from webmbs.model.robots import Robot, with_robots
 from webmbs.scripting import script_args
-from webmbs.units import km
-from webmbs.web import WebSystem, graph_route, square_web
+from webmbs.web import graph_route
+from webmbs.web.reference import reference_mesh, reference_web
 from webmbs.web.study import stability_sweep
 
 args = script_args(__doc__)
 start = time.perf_counter()
 
 divisions = 4 if args.quick else 6
-mesh = square_web(20.0, divisions, material="dyneema", thread_diameter=0.5e-3)
-web = WebSystem(
-    wm.Orbit.circular(altitude=500 * km),
-    mesh,
-    spin_rate=0.5,  # [rad/s]
-    corner_masses=2.0,
-    hub_mass=10.0,
-    damping_ratio=0.05,
-)
+mesh = reference_mesh(divisions)
+web = reference_web(divisions, mesh=mesh)
 route = graph_route(mesh, mesh.hub, f"r{divisions // 2}c0")  # hub to the middle of an edge
 
 

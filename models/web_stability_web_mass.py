@@ -17,18 +17,17 @@ python models/web_stability_web_mass.py [--quick] [--out DIR]
 import dataclasses
 import time
 
-import webmbs as wm
 from webmbs.model.robots import Robot, with_robots
 from webmbs.scripting import script_args
-from webmbs.units import km
-from webmbs.web import WebSystem, graph_route, square_web
+from webmbs.web import graph_route
+from webmbs.web.reference import reference_mesh, reference_web
 from webmbs.web.study import stability_sweep
 
 args = script_args(__doc__)
 start = time.perf_counter()
 
 divisions = 4 if args.quick else 6
-dyneema = square_web(20.0, divisions, material="dyneema", thread_diameter=0.5e-3)
+dyneema = reference_mesh(divisions)
 route = graph_route(dyneema, dyneema.hub, f"r{divisions // 2}c0")  # hub to an edge's middle
 
 
@@ -36,14 +35,7 @@ def web_of_mass(mass: float):
     """The web with threads of total ``mass`` [kg] (density scaled) and the robot."""
     scale = mass / dyneema.total_mass
     mesh = dataclasses.replace(dyneema, thread_density=dyneema.thread_density * scale)
-    web = WebSystem(
-        wm.Orbit.circular(altitude=500 * km),
-        mesh,
-        spin_rate=0.5,  # [rad/s]
-        corner_masses=2.0,
-        hub_mass=10.0,
-        damping_ratio=0.05,
-    )
+    web = reference_web(divisions, mesh=mesh)
     return with_robots(web, [Robot("r0", 0.5, route, speed=0.5, acceleration=0.5)])
 
 

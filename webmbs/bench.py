@@ -140,19 +140,13 @@ def web_400(n_robots: int = 0):
 
 def _web(divisions: int, n_robots: int):
     from webmbs.model.robots import Robot, with_robots
-    from webmbs.web import WebSystem, graph_route, square_web
+    from webmbs.web import graph_route
+    from webmbs.web.reference import reference_web
 
-    mesh = square_web(20.0, divisions, material="dyneema", thread_diameter=0.5e-3)
-    web = WebSystem(
-        wm.Orbit.circular(altitude=500 * km),
-        mesh,
-        spin_rate=0.5,
-        corner_masses=2.0,
-        hub_mass=10.0,
-        damping_ratio=0.05,
-    )
+    web = reference_web(divisions)
     if not n_robots:
         return web
+    mesh = web.mesh
     routes = [graph_route(mesh, mesh.hub, c) for c in mesh.corners]
     robots = [
         Robot(f"r{k}", 0.5, routes[k % 4], speed=0.1, acceleration=0.02) for k in range(n_robots)
