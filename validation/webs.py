@@ -1,5 +1,6 @@
-"""Spinning space-webs (thesis ch. 6) in Exudyn: radial thread tension, and which meshes
-pretension by spinning.
+"""Spinning space-webs (thesis ch. 6) in Exudyn: radial thread tension, which meshes
+pretension by spinning, robots and a motor-driven hub conserving angular momentum, mesh
+convergence.
 
 Sources:
 
@@ -671,8 +672,55 @@ def _midline_convergence(ctx: Context) -> list[CaseResult]:
     ]
 
 
+def _hub_spin_up(ctx: Context) -> CaseResult:
+    """The rigid hub's motor spins a slowly turning web up through its rim threads; the hub,
+    the net and the motor's counter-inertia form a free system."""
+    from webmbs.model.bodies import RigidBody
+    from webmbs.model.mmet import ConstantTorque, MotorDrive
+
+    stator, torque = 50.0, 0.5  # [kg m^2], [N m]
+    drive = MotorDrive(ConstantTorque(torque), counter_inertia=stator, update_interval=0.0)
+    mesh = square_web(10.0, 2, material="dyneema", thread_diameter=1e-3, radials=True)
+    web = WebSystem(
+        torque_free_orbit(),
+        mesh,
+        spin_rate=0.3,
+        corner_masses=1.0,
+        hub=RigidBody.disc(20.0, 0.5),
+        hub_radius=0.5,
+        damping_ratio=0.2,
+        motor=drive,
+    )
+    solver = wm.SolverSettings(method="RK44", step=2e-4, output_interval=1.0)
+    res = wm.Simulation(web, frame="inertial", solver=solver).run(
+        duration=10.0 if ctx.quick else 30.0
+    )
+    h = res["spin_angular_momentum"].values[:, 2] + stator * res["stator_rate"].values[:, 0]
+    transferred = stator * abs(res["stator_rate"].values[-1, 0])
+    net_h = res["spin_angular_momentum"].values[:, 2] - res["body_spin_momentum"].values[:, 0, 2]
+    err = float(np.abs(h - h[0]).max() / transferred)
+    share = (net_h[-1] - net_h[0]) / transferred
+    return CaseResult(
+        name="rigid_hub_spin_up_conserves_angular_momentum",
+        quantity="max |H_spin + I_s w_s - H0| / (I_s w_s at the end), motor spin-up",
+        measured=float(h[-1]),
+        reference=float(h[0]),
+        rel_error=err,
+        tolerance=1e-6,
+        source="the motor's torque is internal (rotor against its counter-inertia): the "
+        "angular momentum of hub + web + stator about the centre of mass is conserved",
+        tolerance_reason="RK44 at 2e-4 s and round-off: measured 2.2e-10 (10 s) and 1.2e-10 "
+        "(30 s) of the transferred momentum; 1e-6 bounds RK44's O(h^4) error on the tangential "
+        "thread forces, the only place the transfer can leak",
+        detail=f"{run_text(res)}; 10 m square web with radials, 20 kg hub disc r = 0.5 m, "
+        f"0.5 N m against a 50 kg m^2 stator; the net took {share:.0%} of the transferred "
+        "momentum",
+    )
+
+
 def run(ctx: Context) -> list[CaseResult]:
     return [
+        _hub_spin_up(ctx),
         *_radial_tension(ctx),
         _square_taut(ctx),
         _triangle_slack(ctx),
