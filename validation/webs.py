@@ -191,9 +191,9 @@ def _same_arm(q: int, outer: int, n: int) -> bool:
     return (q - 1) // n == (outer - 1) // n
 
 
-def _square_taut(ctx: Context) -> CaseResult:
-    mesh = square_web(20.0, 4, material="dyneema", thread_diameter=0.5e-3)
-    system = WebSystem(
+def _square_system(mesh) -> WebSystem:
+    """A square ``mesh`` with 1 kg corners and a 2 kg hub, spinning at OMEGA, free."""
+    return WebSystem(
         torque_free_orbit(),
         mesh,
         spin_rate=OMEGA,
@@ -201,6 +201,11 @@ def _square_taut(ctx: Context) -> CaseResult:
         hub_mass=2.0,
         damping_ratio=0.05,
     )
+
+
+def _square_taut(ctx: Context) -> CaseResult:
+    mesh = square_web(20.0, 4, material="dyneema", thread_diameter=0.5e-3)
+    system = _square_system(mesh)
     res = _spin(system, step=1e-4)
     slack = float(np.max(np.mean(res["tension"].values <= 0.0, axis=1)))
     low = float(res["tension"].values.min())
@@ -325,14 +330,7 @@ def _robots_momentum(ctx: Context) -> list[CaseResult]:
     """Four robots crawl from the hub of a spinning square web toward its corners, on the
     four symmetric routes or all on one (staggered starts); H about the centre of mass."""
     mesh = square_web(20.0, 4, material=COMPLIANT, thread_diameter=2e-3)
-    system = WebSystem(
-        torque_free_orbit(),
-        mesh,
-        spin_rate=OMEGA,
-        corner_masses=1.0,
-        hub_mass=2.0,
-        damping_ratio=0.05,
-    )
+    system = _square_system(mesh)
     routes = [graph_route(mesh, mesh.hub, corner) for corner in mesh.corners]
     # 2 m/s ramped at 1 m/s^2: each route (20 m, a turn at its second node) takes 12 s. The
     # start at 0.13 s keeps the node crossings off the output samples (2 pi / 100 s apart).
