@@ -106,17 +106,22 @@ def _star(arms: int, n: int, length: float, tip: float, *, rim: bool = False):
     return mesh, tips
 
 
-def _radial_tension(ctx: Context) -> list[CaseResult]:
-    n, length, tip = 8, 10.0, 0.02
-    mesh, _ = _star(4, n, length, tip)
-    system = WebSystem(
+def _free_web(mesh, corner_masses: float = 1.0, hub_mass: float = 2.0) -> WebSystem:
+    """``mesh`` spinning at OMEGA about a torque-free centre, corner and hub masses [kg]."""
+    return WebSystem(
         torque_free_orbit(),
         mesh,
         spin_rate=OMEGA,
-        corner_masses=tip,
-        hub_mass=1.0,
+        corner_masses=corner_masses,
+        hub_mass=hub_mass,
         damping_ratio=0.05,
     )
+
+
+def _radial_tension(ctx: Context) -> list[CaseResult]:
+    n, length, tip = 8, 10.0, 0.02
+    mesh, _ = _star(4, n, length, tip)
+    system = _free_web(mesh, corner_masses=tip, hub_mass=1.0)
     res = _spin(system, step=3e-4)
     tension = res["tension"].values.mean(axis=0)  # mean over a spin period
     net = system.network()
@@ -191,21 +196,11 @@ def _same_arm(q: int, outer: int, n: int) -> bool:
     return (q - 1) // n == (outer - 1) // n
 
 
-def _square_system(mesh) -> WebSystem:
-    """A square ``mesh`` with 1 kg corners and a 2 kg hub, spinning at OMEGA, free."""
-    return WebSystem(
-        torque_free_orbit(),
-        mesh,
-        spin_rate=OMEGA,
-        corner_masses=1.0,
-        hub_mass=2.0,
-        damping_ratio=0.05,
-    )
 
 
 def _square_taut(ctx: Context) -> CaseResult:
     mesh = square_web(20.0, 4, material="dyneema", thread_diameter=0.5e-3)
-    system = _square_system(mesh)
+    system = _free_web(mesh)
     res = _spin(system, step=1e-4)
     slack = float(np.max(np.mean(res["tension"].values <= 0.0, axis=1)))
     low = float(res["tension"].values.min())
@@ -330,7 +325,7 @@ def _robots_momentum(ctx: Context) -> list[CaseResult]:
     """Four robots crawl from the hub of a spinning square web toward its corners, on the
     four symmetric routes or all on one (staggered starts); H about the centre of mass."""
     mesh = square_web(20.0, 4, material=COMPLIANT, thread_diameter=2e-3)
-    system = _square_system(mesh)
+    system = _free_web(mesh)
     routes = [graph_route(mesh, mesh.hub, corner) for corner in mesh.corners]
     # 2 m/s ramped at 1 m/s^2: each route (20 m, a turn at its second node) takes 12 s. The
     # start at 0.13 s keeps the node crossings off the output samples (2 pi / 100 s apart).
@@ -423,14 +418,7 @@ def _radial_crawl(ctx: Context) -> CaseResult:
     # and along its spokes (undamped lateral modes): its tips' rates scattered by 1e-2; with
     # a rim, the robot's own spoke still bends under its Coriolis load: 2.6e-3.
     mesh, tips = _star(4, 1, length, tip, rim=True)
-    system = WebSystem(
-        torque_free_orbit(),
-        mesh,
-        spin_rate=OMEGA,
-        corner_masses=tip,
-        hub_mass=1.0,
-        damping_ratio=0.05,
-    )
+    system = _free_web(mesh, corner_masses=tip, hub_mass=1.0)
     robot = Robot("r", robot_mass, (mesh.hub, tips[0]), speed=0.5, start_time=1.0, acceleration=0.1)
     model = with_robots(system, [robot])
     network = model.network()
