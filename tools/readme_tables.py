@@ -31,8 +31,8 @@ def validation_table(rows: list[dict]) -> str:
 
 def bench_table(rows: list[dict]) -> str:
     lines = [
-        "| case | method, h | wall [s] | per orbit [s] | steps | real-time factor | "
-        "x scipy | target |",
+        "| case | method, h | wall [s] | per orbit (web: per spin) [s] | steps | "
+        "real-time factor | x scipy | target |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
@@ -41,9 +41,11 @@ def bench_table(rows: list[dict]) -> str:
             if r["target_wall_s"] is None
             else (f"<= {r['target_wall_s']:g} s: {'met' if r['within_target'] else '**missed**'}")
         )
+        per_spin = r.get("wall_per_spin_s")
+        per = f"{r['wall_per_orbit_s']:.4f}" if per_spin is None else f"{per_spin:.1f} per spin"
         lines.append(
             f"| `{r['name']}` | {r['method']}, {r['step_s']:.3g} s | {r['wall_s']:.3f} | "
-            f"{r['wall_per_orbit_s']:.4f} | {r['steps']} | {r['real_time_factor']:.0f} | "
+            f"{per} | {r['steps']} | {r['real_time_factor']:.3g} | "
             f"{r['ratio_vs_scipy_analytic']:.2f} | {target} |"
         )
     return "\n".join(lines)
