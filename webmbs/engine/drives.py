@@ -348,6 +348,12 @@ def drive_hook(built: Any, network: PointMassNetwork):
             if a >= network.n_nodes
         }
     )
+    # reference coordinates of the touched bodies' nodes (their frame terms' loads use them)
+    body_reference = {
+        b: mbs.GetNodeParameter(built.body_nodes[b], "referenceCoordinates")[:3]
+        for b in touched_bodies
+        if built.body_frame_objects
+    }
 
     def hook(t: float) -> str | None:
         r, v = anchor_kinematics(built, network)
@@ -382,9 +388,10 @@ def drive_hook(built: Any, network: PointMassNetwork):
             from webmbs.engine.builder import body_frame_matrices
 
             for b in touched_bodies:
-                ref = mbs.GetNodeParameter(built.body_nodes[b], "referenceCoordinates")[:3]
                 obj = built.body_frame_objects[b]
-                stiffness, damping, load = body_frame_matrices(float(bodies[b]), ref, frame)
+                stiffness, damping, load = body_frame_matrices(
+                    float(bodies[b]), body_reference[b], frame
+                )
                 mbs.SetObjectParameter(obj, "stiffnessMatrix", stiffness)
                 mbs.SetObjectParameter(obj, "dampingMatrix", damping)
                 mbs.SetObjectParameter(obj, "forceVector", load)
