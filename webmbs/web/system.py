@@ -39,8 +39,10 @@ Choices made here:
   ``hub``: with ``hub_radius = 0`` its mass is put on the hub node (its inertia not
   modelled), with ``hub_radius > 0`` it is a rigid body with the hub threads anchored on its
   rim (:mod:`webmbs.web.hub`), and ``motor`` (a :class:`~webmbs.model.mmet.MotorDrive`)
-  drives it about the web's normal against its counter-inertia: a spin-up from rest is
-  ``spin_rate=0, pretension=False`` with a motor. Its body axes are the web's axes.
+  drives it about the web's normal against its counter-inertia, spinning a turning,
+  pretensioned web up through its rim threads (measured from exact rest, ``spin_rate=0,
+  pretension=False``: the rim only pulls the slack net inward and the hub runs away from
+  it). Its body axes are the web's axes.
 - **Threads.** Segment stiffness ``E A / L0`` and damping
   :func:`~webmbs.model.network.segment_damping` with the thread's end masses; the engine's
   springs carry tension only. A web has no tether chains, so the results hold no attitude
