@@ -6,10 +6,14 @@ A 20 m Dyneema web (8 x 8 cells) with four 2 kg corner satellites and a 10 kg hu
 their verdict, the deformed web as PLY (faces) for visual inspection, and the results.
 
 python models/square_web_spin.py [--quick] [--out DIR]
+webmbs run models/square_web_spin.py [--param divisions=4 ...] [--t-end S]
 """
 
+from collections.abc import Mapping
+from typing import Any
 
 import webmbs as wm
+from webmbs.modelscript import resolve_parameters
 from webmbs.plotting import compare_plot
 from webmbs.results import atomic_write
 from webmbs.scripting import script_args
@@ -17,53 +21,82 @@ from webmbs.units import km
 from webmbs.web import WebSystem, square_web, to_trimesh
 from webmbs.web.stability import web_stability
 
-args = script_args(__doc__)
+# name: (default, unit, description), SI
+PARAMETERS = {
+    "altitude": (500 * km, "m", "altitude of the circular orbit"),
+    "side": (20.0, "m", "side of the square web"),
+    "divisions": (8, "-", "cells along each side"),
+    "material": ("dyneema", "-", "thread material (webmbs.materials)"),
+    "thread_diameter": (0.5e-3, "m", "thread diameter"),
+    "spin_rate": (0.5, "rad/s", "spin rate relative to the orbital frame, about the normal"),
+    "corner_masses": (2.0, "kg", "mass of each corner satellite"),
+    "hub_mass": (10.0, "kg", "hub mass"),
+    "damping_ratio": (0.05, "-", "axial damping ratio of the threads"),
+    "spins": (3.0, "-", "default run length in spin periods"),
+}
 
-mesh = square_web(20.0, 8, material="dyneema", thread_diameter=0.5e-3)
-system = WebSystem(
-    wm.Orbit.circular(altitude=500 * km),
-    mesh,
-    spin_rate=0.5,  # [rad/s] relative to the orbital frame, about the web's normal
-    corner_masses=2.0,
-    hub_mass=10.0,
-    damping_ratio=0.05,
-)
-period = system.spin_period
-# generalised-alpha at 400 steps per spin in the orbital frame (WebSystem.solver)
-sim = wm.Simulation(system, frame="orbital", solver=system.solver("orbital"))
-results = sim.run(duration=(0.5 if args.quick else 3.0) * period)
 
-net = system.network()
-stability = web_stability(results, net.masses, mesh.hub, areas=mesh.thread_area)
-print(
-    f"{mesh.n_nodes} nodes, {mesh.n_threads} threads; {results.metadata['steps']} steps "
-    f"in {results.metadata['wall_time_s']:.1f} s"
-)
-print(
-    f"spin {stability.spin_rate[0]:.4f} -> {stability.spin_rate[-1]:.4f} rad/s; CoM offset "
-    f"{stability.com_offset_in_plane.max():.2e} m in plane, flatness "
-    f"{stability.flatness.max():.2e} m, slack {stability.slack_fraction.max():.1%}, peak "
-    f"tension {stability.peak_tension.max():.3f} N"
-)
-print(
-    f"verdict: {'stable' if stability.stable else 'unstable'} ({stability.reason}); rule: "
-    f"{stability.rule}"
-)
-t = results.time / period
-path = compare_plot(
-    args.out / "square_web_spin.png",
-    "Spinning square web: spin rate and peak tension",
-    [
-        (t, stability.spin_rate, "spin rate [rad/s]"),
-        (t, stability.peak_tension / 10, "peak T [10 N]"),
-    ],
-    "time [spin periods]",
-    "",
-    error=(t, stability.com_offset_in_plane, "CoM offset from the hub, in plane [m]"),
-)
-# the web as the hub sees it at the end (positions relative to the hub, inertial axes)
-final = results["position"].values[-1] - results["position"].values[-1][mesh.hub]
-ply = to_trimesh(mesh, final).export(file_type="ply")
-atomic_write(args.out / "square_web_spin.ply", lambda fh: fh.write(ply))
-results.save(args.out / "square_web_spin.npz")
-print(f"wrote {path}, {args.out / 'square_web_spin.ply'}")
+def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
+    """The spinning web in the orbital frame, and its run length [s]."""
+    mesh = square_web(
+        p["side"], p["divisions"], material=p["material"], thread_diameter=p["thread_diameter"]
+    )
+    system = WebSystem(
+        wm.Orbit.circular(altitude=p["altitude"]),
+        mesh,
+        spin_rate=p["spin_rate"],
+        corner_masses=p["corner_masses"],
+        hub_mass=p["hub_mass"],
+        damping_ratio=p["damping_ratio"],
+    )
+    # generalised-alpha at 400 steps per spin in the orbital frame (WebSystem.solver)
+    sim = wm.Simulation(system, frame="orbital", solver=system.solver("orbital"))
+    return sim, p["spins"] * system.spin_period
+
+
+def main() -> None:
+    args = script_args(__doc__)
+    sim, duration = build(resolve_parameters(PARAMETERS))
+    system = sim.model
+    mesh = system.mesh
+    period = system.spin_period
+    results = sim.run(duration=0.5 * period if args.quick else duration)
+
+    net = system.network()
+    stability = web_stability(results, net.masses, mesh.hub, areas=mesh.thread_area)
+    print(
+        f"{mesh.n_nodes} nodes, {mesh.n_threads} threads; {results.metadata['steps']} steps "
+        f"in {results.metadata['wall_time_s']:.1f} s"
+    )
+    print(
+        f"spin {stability.spin_rate[0]:.4f} -> {stability.spin_rate[-1]:.4f} rad/s; CoM offset "
+        f"{stability.com_offset_in_plane.max():.2e} m in plane, flatness "
+        f"{stability.flatness.max():.2e} m, slack {stability.slack_fraction.max():.1%}, peak "
+        f"tension {stability.peak_tension.max():.3f} N"
+    )
+    print(
+        f"verdict: {'stable' if stability.stable else 'unstable'} ({stability.reason}); rule: "
+        f"{stability.rule}"
+    )
+    t = results.time / period
+    path = compare_plot(
+        args.out / "square_web_spin.png",
+        "Spinning square web: spin rate and peak tension",
+        [
+            (t, stability.spin_rate, "spin rate [rad/s]"),
+            (t, stability.peak_tension / 10, "peak T [10 N]"),
+        ],
+        "time [spin periods]",
+        "",
+        error=(t, stability.com_offset_in_plane, "CoM offset from the hub, in plane [m]"),
+    )
+    # the web as the hub sees it at the end (positions relative to the hub, inertial axes)
+    final = results["position"].values[-1] - results["position"].values[-1][mesh.hub]
+    ply = to_trimesh(mesh, final).export(file_type="ply")
+    atomic_write(args.out / "square_web_spin.ply", lambda fh: fh.write(ply))
+    results.save(args.out / "square_web_spin.npz")
+    print(f"wrote {path}, {args.out / 'square_web_spin.ply'}")
+
+
+if __name__ == "__main__":
+    main()

@@ -13,7 +13,7 @@ import numpy as np
 import webmbs as wm
 from webmbs import analytic
 from webmbs.analysis import mean_period
-from webmbs.export import write_vtk_series
+from webmbs.exports import write_pvd
 from webmbs.plotting import compare_plot, plt, save_figure, series_plot
 from webmbs.results import atomic_write
 from webmbs.units import deg, km
@@ -90,7 +90,7 @@ def main(out: Path, quick: bool = False) -> int:
     plots.append(save_figure(fig, out / "shape.png"))
 
     results_file = res.save(out / "dumbbell.npz")
-    pvd = write_vtk_series(res, net.segments, net.masses, out / "vtk", every=5, name="dumbbell")
+    pvd = write_pvd(res, out / "vtk", every=5, name="dumbbell")  # topology from res.metadata
     report = [
         "# webmbs demo: tethered dumbbell",
         "",

@@ -1,5 +1,15 @@
-"""The figure set of a tether run, as in the thesis's five-case figures (McKenzie 2010, ch. 4).
+"""The standard figure sets of a run, one per model family.
 
+``write_standard_figures(results, folder)`` picks the family from the results' metadata
+(:func:`model_family`: ``"tether"``, ``"mmet"`` or ``"web"``) and writes its set:
+
+- tethers and MMETs: :func:`write_figure_set` (below); MMETs add ``spin.png``
+  (:func:`write_mmet_figures`: facility spin rate, motor torque, stator rate);
+- webs: :func:`write_web_figure_set` (the :func:`webmbs.web.stability.web_stability`
+  metrics: CoM offset in plane and along the normal, flatness, slack fraction, spin rate,
+  peak tension and stress).
+
+The tether set, as in the thesis's five-case figures (McKenzie 2010, ch. 4):
 ``write_figure_set(results, folder)`` writes, in one call:
 
 1. ``orbit.png``: R, theta and the inclination of the centre of mass's orbit over time;
@@ -13,12 +23,16 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from webmbs.errors import InputError
 from webmbs.plotting import plt, save_figure
 from webmbs.results import Results
 from webmbs.units import deg, km
+
+FAMILIES = ("tether", "mmet", "web")
 
 
 def _tip_speeds(results: Results) -> tuple[np.ndarray, list[str]]:
@@ -96,4 +110,144 @@ def write_figure_set(results: Results, folder: str | Path, title: str = "") -> l
     axes[-1, 0].set_xlabel("time [h]")
     axes[0, 0].set_title(f"{title} tension of every segment".strip())
     paths.append(save_figure(fig, folder / "tension_stress.png"))
+    return paths
+
+
+def _web_record(parameters: Any) -> dict[str, Any] | None:
+    """The web model's record (the dict with a ``mesh``) in a parameter dump, or None."""
+    if isinstance(parameters, dict):
+        if isinstance(parameters.get("mesh"), dict):
+            return parameters
+        for value in parameters.values():
+            found = _web_record(value)
+            if found is not None:
+                return found
+    return None
+
+
+def model_family(results: Results) -> str:
+    """``"web"``, ``"mmet"`` or ``"tether"``: which figure set fits the run.
+
+    From ``metadata["model"]`` (``WebSystem``, ``MMET``, ``TetherSystem``) and the model's
+    parameter dump; failing those, from the series (a rigid body with a motor: MMET;
+    ``psi``: tether)."""
+    meta = results.metadata
+    name = str(meta.get("model", ""))
+    if name == "WebSystem" or _web_record(meta.get("parameters")) is not None:
+        return "web"
+    if name == "MMET" or ("body_spin_rate" in results and "psi" in results):
+        return "mmet"
+    if name == "TetherSystem" or "psi" in results:
+        return "tether"
+    raise InputError(
+        f"'results' are of no known model family {list(FAMILIES)} (model {name!r}; "
+        f"series {sorted(results)[:8]}...)"
+    )
+
+
+def write_mmet_figures(results: Results, folder: str | Path, title: str = "") -> list[Path]:
+    """``spin.png``: facility spin rate, motor torque and stator rate over time."""
+    panels = [
+        (name, label, scale)
+        for name, label, scale in [
+            ("body_spin_rate", "facility spin [rad/s]", 1.0),
+            ("motor_torque", "motor torque [N m]", 1.0),
+            ("stator_rate", "stator rate [rad/s]", 1.0),
+        ]
+        if name in results
+    ]
+    if not panels:
+        return []
+    t = results.time / 3600.0
+    fig, axes = plt.subplots(
+        len(panels), 1, figsize=(7.5, 2.3 * len(panels)), sharex=True, squeeze=False
+    )
+    for ax, (name, label, scale) in zip(axes[:, 0], panels, strict=True):
+        ax.plot(t, results[name].values * scale, lw=0.9)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("time [h]")
+    axes[0, 0].set_title(f"{title} facility spin and motor".strip())
+    return [save_figure(fig, Path(folder) / "spin.png")]
+
+
+def web_metrics(results: Results) -> Results:
+    """The :func:`~webmbs.web.stability.web_stability` metrics of a web run, as series,
+    with the hub, node masses and thread areas read from the results' metadata."""
+    from webmbs.web.stability import web_stability
+
+    meta = results.metadata
+    record = _web_record(meta.get("parameters"))
+    topo = meta.get("topology")
+    if record is None or not isinstance(topo, dict):
+        raise InputError(
+            "'results' must carry the web model's parameters and topology in their metadata "
+            "(written by webmbs.Simulation)"
+        )
+    rigid = isinstance(record.get("hub"), dict) and float(record.get("hub_radius") or 0) > 0
+    hub = record["hub"]["name"] if rigid else int(record["mesh"]["hub"])
+    areas = topo.get("areas_m2")
+    areas = None if not areas or any(a is None for a in areas) else np.array(areas)
+    return web_stability(results, np.array(topo["node_masses_kg"]), hub, areas=areas).as_results()
+
+
+def write_web_figure_set(results: Results, folder: str | Path, title: str = "") -> list[Path]:
+    """Write the web set into ``folder``; return the paths:
+
+    1. ``com_offset.png``: web centre of mass minus hub, in plane and along the normal [m];
+    2. ``flatness_slack.png``: RMS distance from the best-fit plane [m] and slack fraction;
+    3. ``spin_rate.png``: mean spin rate about the normal [rad/s];
+    4. ``tension_stress.png``: peak thread tension [N] and, with areas, peak stress [MPa].
+    """
+    folder = Path(folder)
+    metrics = web_metrics(results)
+    t = metrics.time
+    paths = []
+
+    def panels(file: str, names: list[tuple[str, str, float]], what: str) -> None:
+        rows = [(n, lab, sc) for n, lab, sc in names if n in metrics]
+        fig, axes = plt.subplots(
+            len(rows), 1, figsize=(7.5, 2.4 * len(rows)), sharex=True, squeeze=False
+        )
+        for ax, (name, label, scale) in zip(axes[:, 0], rows, strict=True):
+            ax.plot(t, metrics[name].values * scale, lw=0.9)
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+        axes[-1, 0].set_xlabel("time [s]")
+        axes[0, 0].set_title(f"{title} {what}".strip())
+        paths.append(save_figure(fig, folder / file))
+
+    panels(
+        "com_offset.png",
+        [("com_offset_in_plane", "in plane [m]", 1.0), ("com_offset_normal", "normal [m]", 1.0)],
+        "web centre of mass minus hub",
+    )
+    panels(
+        "flatness_slack.png",
+        [("flatness", "flatness [m]", 1.0), ("slack_fraction", "slack fraction [-]", 1.0)],
+        "flatness and slack threads",
+    )
+    panels("spin_rate.png", [("spin_rate", "spin rate [rad/s]", 1.0)], "mean spin rate")
+    panels(
+        "tension_stress.png",
+        [("peak_tension", "peak tension [N]", 1.0), ("peak_stress", "peak stress [MPa]", 1e-6)],
+        "peak thread tension and stress",
+    )
+    return paths
+
+
+def write_standard_figures(
+    results: Results, folder: str | Path, title: str = "", family: str | None = None
+) -> list[Path]:
+    """Write the figure set of the run's family (default :func:`model_family`) into
+    ``folder``; return the paths."""
+    if family is None:
+        family = model_family(results)
+    elif family not in FAMILIES:
+        raise InputError(f"'family' must be one of {list(FAMILIES)} (got {family!r})")
+    if family == "web":
+        return write_web_figure_set(results, folder, title)
+    paths = write_figure_set(results, folder, title)
+    if family == "mmet":
+        paths += write_mmet_figures(results, folder, title)
     return paths

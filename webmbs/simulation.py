@@ -11,6 +11,7 @@ The model only describes physics; the frame and the integrator have defaults
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict
 from typing import Any, Protocol
 
@@ -19,6 +20,7 @@ import numpy as np
 from webmbs import engine
 from webmbs import validators as v
 from webmbs.errors import DivergenceError, InputError, SimulationError
+from webmbs.exports.topology import network_topology
 from webmbs.frames import FRAME_NAMES, InertialFrame, OrbitalFrame, lvlh_basis
 from webmbs.model.network import PointMassNetwork
 from webmbs.orbit import Orbit
@@ -30,7 +32,7 @@ from webmbs.outputs import (
     describe_network,
     segment_state,
 )
-from webmbs.results import Results
+from webmbs.results import Results, jsonable, software_versions
 from webmbs.solver import SolverSettings, default_solver
 
 
@@ -121,6 +123,7 @@ class Simulation:
         *,
         orbits: float | None = None,
         raise_on_failure: bool = True,
+        progress: Callable[[float, float], None] | None = None,
     ) -> Results:
         """Integrate for ``duration`` [s] or a number of ``orbits``.
 
@@ -129,6 +132,9 @@ class Simulation:
         :class:`~webmbs.errors.SimulationError` (:class:`~webmbs.errors.DivergenceError` for a
         blow-up) whose ``partial`` holds the results so far,
         otherwise it returns them with ``status`` saying why it stopped.
+
+        ``progress(t, duration)`` [s], if given, is called after every stored sample (the
+        command line's progress bar).
         """
         if (duration is None) == (orbits is None):
             raise InputError(
@@ -139,11 +145,19 @@ class Simulation:
             duration = v.positive("orbits", orbits) * self.orbit_period
         duration = v.positive("duration", duration, "s")
         built = engine.build(self.network, self.frame)
+        monitor = self._monitor(built)
+        if progress is not None:
+            checks = monitor
+
+            def monitor(t: float, *state: Any) -> engine.Stop | None:
+                progress(t, duration)
+                return checks(t, *state)
+
         traj = engine.integrate(
             built,
             self.solver,
             duration,
-            self._monitor(built),
+            monitor,
             self.network.cuts,
             self._breaker(built),
         )
@@ -263,6 +277,9 @@ class Simulation:
         metadata: dict[str, Any] = {
             "model": type(self.model).__name__,
             "model_description": repr(self.model),
+            "parameters": jsonable(self.model),
+            "units": "SI: m, kg, s, N, rad (parameters and series)",
+            "versions": software_versions(),
             "frame": self.frame.name,
             "solver": asdict(self.solver),
             "steps": traj.steps,
@@ -270,6 +287,7 @@ class Simulation:
             "wall_time_s": traj.wall_time,
             "orbit_period_s": self.orbit_period,
             "network": describe_network(self.network),
+            "topology": network_topology(self.network),
             "cut_times_s": dict(traj.cut_times),
             "diverged": traj.diverged,
         }

@@ -1,0 +1,88 @@
+"""A GIF of a run: the snapshot's 3-D view (:mod:`webmbs.exports.snapshot`) drawn at a
+chosen set of samples and written with matplotlib's PillowWriter (atomically: to a
+temporary file beside the target, then renamed). The axis limits and the tension colour
+scale are fixed over the whole animation, so motion and tension changes are comparable
+between frames; each frame's title gives its time [s].
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.animation import PillowWriter
+
+from webmbs import validators as v
+from webmbs.errors import InputError
+from webmbs.exports.snapshot import cube_limits, draw_frame, tension_norm
+from webmbs.exports.topology import Topology, frame_indices, frame_points
+from webmbs.plotting import plt
+from webmbs.results import Results, atomic_path
+
+
+def animation_frames(n_samples: int, max_frames: int = 60) -> list[int]:
+    """At most ``max_frames`` sample indices spread evenly from the first to the last."""
+    max_frames = v.integer_at_least("max_frames", max_frames, 1)
+    if n_samples <= max_frames:
+        return list(range(n_samples))
+    return sorted(set(np.linspace(0, n_samples - 1, max_frames).round().astype(int).tolist()))
+
+
+def write_animation(
+    results: Results,
+    path: str | Path,
+    *,
+    topology: Topology | None = None,
+    coordinates: str = "relative",
+    frames: Any = None,
+    max_frames: int = 60,
+    fps: float = 10.0,
+    dpi: int = 80,
+    title: str = "",
+) -> Path:
+    """Write a GIF of the run; return its path.
+
+    Args:
+        frames: sample indices to show; default :func:`animation_frames` (``max_frames``).
+        fps: frames per second of the GIF, > 0.
+        dpi: resolution (the figure is 6 x 5.2 inches).
+    """
+    path = Path(path)
+    if path.suffix.lower() != ".gif":
+        raise InputError(f"'path' must end in .gif (got {str(path)!r})")
+    topo = Topology.of(results, topology)
+    indices = (
+        animation_frames(len(results.time), max_frames)
+        if frames is None
+        else frame_indices(len(results.time), frames=frames)
+    )
+    fps = v.positive("fps", fps, "1/s")
+    dpi = v.integer_at_least("dpi", dpi, 10)
+    pts = frame_points(results, topo, coordinates)
+    limits = cube_limits(np.concatenate([pts.anchors[indices], pts.bodies[indices]], axis=1))
+    norm = tension_norm(results, indices)
+    fig = plt.figure(figsize=(6.0, 5.2))
+    ax = fig.add_subplot(projection="3d")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    writer = PillowWriter(fps=fps)
+    try:
+        with atomic_path(path) as tmp, writer.saving(fig, str(tmp), dpi):
+            lines = draw_frame(ax, results, topo, pts, indices[0], norm, limits, coordinates)
+            nodes, bodies = ax.collections[1], ax.collections[2] if topo.n_bodies else None
+            writer.grab_frame()
+            for k in indices[1:]:  # move the artists: redrawing the axes costs 3x more
+                anchors = pts.anchors[k]
+                lines.set_segments(anchors[topo.segments])
+                if topo.n_segments:
+                    lines.set_array(np.nan_to_num(results["tension"].values[k]))
+                nodes._offsets3d = tuple(anchors[: topo.n_nodes].T)
+                if bodies is not None:
+                    bodies._offsets3d = tuple(pts.bodies[k].T)
+                ax.set_title(f"t = {results.time[k]:.6g} s", fontsize=9)
+                writer.grab_frame()
+    finally:
+        plt.close(fig)
+    return path

@@ -1,0 +1,36 @@
+"""Statistical studies: a case function run over a grid or a seeded random design on Dask.
+
+    from webmbs.studies import Parameter, latin_hypercube, run_study
+    from webmbs.studies.cases import web_stability_case
+
+    design = latin_hypercube([Parameter("web_mass", "kg", 0.05, 2.0, log=True), ...], n=40,
+                             seed=2010)
+    table = run_study(web_stability_case, design, "out/study", fixed={"spins": 1.0})
+
+Modules: :mod:`~webmbs.studies.design` (parameters and designs),
+:mod:`~webmbs.studies.metrics` (what a case function returns),
+:mod:`~webmbs.studies.runner` (Dask, files, resume), :mod:`~webmbs.studies.table` (the
+records and files), :mod:`~webmbs.studies.maps` (stability maps),
+:mod:`~webmbs.studies.sensitivity` (rank correlations, stable fraction per bin),
+:mod:`~webmbs.studies.spec` (TOML study specs), :mod:`~webmbs.studies.cli`
+(``webmbs study SPEC``), :mod:`~webmbs.studies.cases` (the thesis's case functions).
+"""
+
+from webmbs.studies.design import Case, Design, Parameter, grid, latin_hypercube, monte_carlo
+from webmbs.studies.metrics import Metric, declare_metrics
+from webmbs.studies.runner import run_study
+from webmbs.studies.table import CaseRecord, StudyTable
+
+__all__ = [
+    "Case",
+    "CaseRecord",
+    "Design",
+    "Metric",
+    "Parameter",
+    "StudyTable",
+    "declare_metrics",
+    "grid",
+    "latin_hypercube",
+    "monte_carlo",
+    "run_study",
+]

@@ -1,0 +1,270 @@
+"""Run a study on Dask: every case of a design through a case function, in parallel.
+
+    table = run_study(web_stability_case, design, "out/study", fixed={"spins": 1.0})
+
+- **Cluster.** ``scheduler=None`` starts a :class:`dask.distributed.LocalCluster` on
+  127.0.0.1 with one single-threaded worker process per core (``os.cpu_count()``, or
+  ``n_workers``) and closes it at the end; a string is the address of a running scheduler
+  (``tcp://host:port``) whose workers do the work, e.g. a cluster started with
+  ``dask scheduler`` and ``dask worker tcp://host:8786 --nthreads 1`` on each machine.
+  The case results do not depend on which: every case is computed from its parameters,
+  the fixed arguments and its own seed alone.
+- **Seeds.** A case function with a ``seed`` argument gets
+  :meth:`~webmbs.studies.design.Design.case_seed` (from the design's seed and the case's
+  index), so its result does not depend on the scheduling.
+- **Files** (see :mod:`webmbs.studies.table`): each finished case is written atomically
+  to ``out_dir/cases/<case_id>.json`` by this process as its result arrives (so the
+  workers need no shared file system); ``study.csv`` and ``study.json`` are rewritten
+  atomically at most once a second while cases finish and once at the end, so a study
+  killed at any point leaves a consistent (possibly a second stale) table.
+- **Resume.** Cases whose file exists are not recomputed (``retry_failed=True`` reruns
+  the failed ones). A folder holding another study (a different design, case function or
+  fixed arguments; ``study.json``'s fingerprint) is refused rather than mixed.
+- **Failures.** Any exception in a case function, a return value that is not a mapping of
+  the declared metrics, or a worker that dies, is recorded as a failed case with its
+  error and traceback; the other cases go on.
+- **Progress.** A one-line bar on stderr (:class:`~webmbs.studies.progress.ProgressBar`).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+import traceback as _traceback
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+from webmbs import validators as v
+from webmbs.errors import InputError
+from webmbs.studies.checks import accepts_seed, check_arguments
+from webmbs.studies.design import Design
+from webmbs.studies.metrics import Metric, check_metrics
+from webmbs.studies.progress import ProgressBar
+from webmbs.studies.table import (
+    CaseRecord,
+    StudyTable,
+    load_records,
+    metric_columns,
+    read_header,
+    study_fingerprint,
+)
+from webmbs.studies.target import as_case_function, case_metrics, case_name
+
+#: Least time between two rewrites of the table while cases finish [s].
+TABLE_INTERVAL = 1.0
+
+
+def evaluate_case(
+    fn: Callable[..., Any],
+    case_id: str,
+    index: int,
+    values: Mapping[str, Any],
+    fixed: Mapping[str, Any],
+    seed: int | None,
+    declared: Mapping[str, Metric],
+) -> CaseRecord:
+    """Run one case (on a worker): call ``fn``, check its metrics, catch any exception."""
+    kwargs = {**values, **fixed}
+    if seed is not None:
+        kwargs["seed"] = seed
+    start = time.perf_counter()
+    status, metrics, error, trace = "ok", {}, "", ""
+    try:
+        metrics = check_metrics(fn(**kwargs), declared)
+    except Exception as exc:  # a failing case is a result of the study, not its end
+        status, error, trace = "failed", f"{type(exc).__name__}: {exc}", _traceback.format_exc()
+    return CaseRecord(
+        case_id, index, values, status, metrics, seed, error, trace,
+        time.perf_counter() - start, _worker_name(),
+    )
+
+
+def _worker_name() -> str:
+    try:
+        from distributed import get_worker
+
+        return str(get_worker().address)
+    except (ImportError, ValueError):
+        return f"pid {os.getpid()}"
+
+
+def _check_scheduler(scheduler: Any) -> str | None:
+    if scheduler is None:
+        return None
+    if not isinstance(scheduler, str) or "://" not in scheduler:
+        raise InputError(
+            "'scheduler' must be None (a local cluster) or a scheduler address like "
+            f"'tcp://host:8786' (got {scheduler!r})"
+        )
+    return scheduler
+
+
+def _start_client(scheduler: str | None, n_workers: int | None) -> tuple[Any, Any]:
+    """A Dask client, and the local cluster it runs on (None for an address)."""
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            return Client(scheduler, timeout="20s"), None
+        except (OSError, TimeoutError) as exc:
+            raise InputError(f"cannot connect to the scheduler {scheduler!r}: {exc}") from exc
+    cluster = LocalCluster(
+        n_workers=n_workers or os.cpu_count() or 1,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address="127.0.0.1:0",  # any free port: never clash
+        silence_logs=logging.ERROR,
+    )
+    return Client(cluster), cluster
+
+
+def _check_out_dir(out: Path, fingerprint: str) -> None:
+    header = read_header(out)
+    if header is not None and header.get("fingerprint") != fingerprint:
+        raise InputError(
+            f"'out_dir' {str(out)!r} holds another study (its design, case function or fixed "
+            "arguments differ): use a new folder, or delete this one to start again"
+        )
+
+
+def run_study(
+    case_function: Callable[..., Mapping[str, Any]] | str,
+    design: Design,
+    out_dir: str | Path,
+    *,
+    fixed: Mapping[str, Any] | None = None,
+    scheduler: str | None = None,
+    n_workers: int | None = None,
+    progress: bool = True,
+    retry_failed: bool = False,
+) -> StudyTable:
+    """Run every case of ``design`` through ``case_function`` on Dask (module notes).
+
+    Args:
+        case_function: a module-level function taking the design's parameters (and
+            ``fixed``) as keywords and returning ``{metric: number or bool}``, its metrics
+            declared with :func:`~webmbs.studies.metrics.declare_metrics`; or a
+            ``"file.py:function"`` / ``"package.module:function"`` string.
+        design: the cases (:mod:`webmbs.studies.design`).
+        out_dir: the study folder (created if needed).
+        fixed: keyword arguments passed unchanged to every case (JSON-able values, so
+            they can be recorded).
+        scheduler: None (a local cluster) or a scheduler address ``tcp://host:port``.
+        n_workers: worker processes of the local cluster, >= 1 (default: one per core);
+            only with ``scheduler=None``.
+        progress: draw the progress bar on stderr.
+        retry_failed: rerun the cases that failed in an earlier run of this study.
+
+    Returns:
+        The :class:`~webmbs.studies.table.StudyTable` of every case.
+    """
+    fn = as_case_function(case_function)
+    if not isinstance(design, Design):
+        raise InputError(f"'design' must be a Design (got {type(design).__name__})")
+    if fixed is None:
+        fixed = {}
+    if not isinstance(fixed, Mapping) or not all(isinstance(k, str) for k in fixed):
+        raise InputError(f"'fixed' must map argument names to values (got {fixed!r})")
+    fixed = dict(fixed)
+    scheduler = _check_scheduler(scheduler)
+    if n_workers is not None:
+        n_workers = v.integer_at_least("n_workers", n_workers, 1)
+        if scheduler is not None:
+            raise InputError(
+                f"'n_workers' applies to the local cluster only (got n_workers={n_workers} "
+                f"with scheduler {scheduler!r})"
+            )
+    for name, flag in (("progress", progress), ("retry_failed", retry_failed)):
+        if not isinstance(flag, bool):
+            raise InputError(f"'{name}' must be True or False (got {flag!r})")
+    check_arguments(fn, design.names, fixed)
+    declared = case_metrics(fn)
+    seeded = accepts_seed(fn)
+    name = case_name(fn)
+
+    out = Path(out_dir)
+    cases_dir = out / "cases"
+    cases_dir.mkdir(parents=True, exist_ok=True)
+    fingerprint = study_fingerprint(design, name, fixed)
+    _check_out_dir(out, fingerprint)
+    records = load_records(cases_dir, design)
+    if retry_failed:
+        records = {k: r for k, r in records.items() if r.ok}
+
+    def table() -> StudyTable:
+        recs = tuple(records.values())
+        return StudyTable(design, recs, metric_columns(declared, recs), name, fixed)
+
+    table().write(out)
+    pending = [c for c in design.cases if c.case_id not in records]
+    bar = ProgressBar(len(design), enabled=progress)
+
+    def count() -> None:
+        failed = sum(not r.ok for r in records.values())
+        bar.update(len(records) - failed, failed)
+
+    count()
+    if pending:
+        _run_pending(fn, design, pending, fixed, seeded, declared, fingerprint, scheduler,
+                     n_workers, records, cases_dir, lambda: table().write(out), count)
+    bar.close()
+    final = table()
+    final.write(out)
+    return final
+
+
+def _run_pending(
+    fn: Callable[..., Any],
+    design: Design,
+    pending: list[Any],
+    fixed: dict[str, Any],
+    seeded: bool,
+    declared: Mapping[str, Metric],
+    fingerprint: str,
+    scheduler: str | None,
+    n_workers: int | None,
+    records: dict[str, CaseRecord],
+    cases_dir: Path,
+    write_table: Callable[[], Any],
+    count: Callable[[], None],
+) -> None:
+    """Submit the pending cases and record each as it completes."""
+    from distributed import as_completed
+
+    client, cluster = _start_client(scheduler, n_workers)
+    try:
+        futures: dict[Any, tuple[Any, int | None]] = {}
+        for case in pending:
+            seed = design.case_seed(case.index) if seeded else None
+            future = client.submit(
+                evaluate_case, fn, case.case_id, case.index, dict(case.values), fixed, seed,
+                declared, key=f"webmbs-study-{fingerprint}-{case.case_id}", pure=False,
+                retries=0,
+            )
+            futures[future] = (case, seed)
+        last_write = time.monotonic()
+        for future in as_completed(list(futures)):
+            case, seed = futures.pop(future)
+            try:
+                record = future.result()
+            except Exception as exc:  # the worker died (KilledWorker) or could not unpickle
+                record = CaseRecord(
+                    case.case_id, case.index, case.values, "failed", {}, seed,
+                    f"{type(exc).__name__}: {exc}", _traceback.format_exc(), 0.0, "",
+                )
+            record.write(cases_dir)
+            records[record.case_id] = record
+            count()
+            if time.monotonic() - last_write >= TABLE_INTERVAL:
+                write_table()
+                last_write = time.monotonic()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+__all__ = ["TABLE_INTERVAL", "evaluate_case", "run_study"]
