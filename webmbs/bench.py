@@ -273,7 +273,12 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     best = None
     for _ in range(repeat):
         t0 = time.perf_counter()
-        built = engine.build(sim.network, sim.frame, tension_only=case.tension_only)
+        built = engine.build(
+            sim.network,
+            sim.frame,
+            tension_only=case.tension_only,
+            thread_law=sim.solver.engine_thread_law,
+        )
         build_s = time.perf_counter() - t0
         traj = engine.integrate(built, sim.solver, duration)
         if traj.status != "complete":

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 from webmbs import validators as v
 
 METHODS = ("RK44", "GeneralizedAlpha")
+THREAD_LAWS = ("auto", "symbolic", "active_set")
 
 
 @dataclass(frozen=True)
@@ -52,6 +53,14 @@ class SolverSettings:
         threads: Exudyn worker threads (>= 1).
         max_strain: a segment stretched beyond ``(1 + max_strain)`` times its rest length
             is taken as a blow-up and stops the run [-].
+        thread_law: how segments between point masses stay tension-only: ``"symbolic"``
+            (a symbolic spring function, exact in every stage; numerically differentiated
+            by an implicit solver), ``"active_set"`` (linear springs switched after each
+            converged Newton solve, the step repeated when any switched;
+            generalised-alpha only, :mod:`webmbs.engine.slack`) or ``"auto"`` (the active
+            set for generalised-alpha, symbolic for RK44).
+        switch_iterations: active set: how many times one step is solved again with the
+            switched threads before it is accepted (>= 1).
     """
 
     method: str = "RK44"
@@ -62,9 +71,22 @@ class SolverSettings:
     newton_absolute_tolerance: float = 1e-6
     threads: int = 1
     max_strain: float = 1.0
+    thread_law: str = "auto"
+    switch_iterations: int = 5
 
     def __post_init__(self) -> None:
         v.one_of("method", self.method, METHODS)
+        v.one_of("thread_law", self.thread_law, THREAD_LAWS)
+        if self.thread_law == "active_set" and self.method != "GeneralizedAlpha":
+            raise v.InputError(
+                f"'thread_law' 'active_set' needs method 'GeneralizedAlpha', which can repeat "
+                f"a step (got method {self.method!r})"
+            )
+        object.__setattr__(
+            self,
+            "switch_iterations",
+            v.integer_at_least("switch_iterations", self.switch_iterations, 1),
+        )
         object.__setattr__(self, "step", v.positive("step", self.step, "s"))
         object.__setattr__(
             self, "output_interval", v.positive("output_interval", self.output_interval, "s")
@@ -80,6 +102,13 @@ class SolverSettings:
         for name in ("newton_relative_tolerance", "newton_absolute_tolerance", "max_strain"):
             object.__setattr__(self, name, v.positive(name, getattr(self, name)))
         object.__setattr__(self, "threads", v.integer_at_least("threads", self.threads, 1))
+
+    @property
+    def engine_thread_law(self) -> str:
+        """The thread law the engine builds: ``"symbolic"`` or ``"active_set"``."""
+        if self.thread_law == "auto":
+            return "active_set" if self.method == "GeneralizedAlpha" else "symbolic"
+        return self.thread_law
 
     @property
     def steps_per_output(self) -> int:

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from webmbs.engine._exudyn import CreateSymbolicUserFunction, esym, exu, items
+from webmbs.engine.slack import ActiveSetThreads
 from webmbs.frames import InertialFrame, OrbitalFrame
 from webmbs.model.network import PointMassNetwork
 
@@ -61,6 +62,7 @@ class BuiltSystem:
     stop_reason: list[str] = field(default_factory=list)  # why a hook stopped the run
     step_size: float = 0.0  # the integrator's step [s], set before the run
     robots: list[Any] = field(default_factory=list)  # engine.robots.RobotRuntime per robot
+    active_set: Any = None  # engine.slack.ActiveSetThreads, with thread_law="active_set"
 
 
 def _tension_only_force(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
@@ -327,12 +329,19 @@ def build(
     frame: InertialFrame | OrbitalFrame,
     *,
     tension_only: bool = True,
+    thread_law: str = "symbolic",
 ) -> BuiltSystem:
     """Build and assemble the Exudyn system of ``network`` in ``frame``.
 
-    ``tension_only=False`` keeps Exudyn's linear spring law (segments also push); it exists
-    only to measure the cost of the symbolic tension-only law (``webmbs bench``).
+    ``thread_law`` is how a segment between two point masses stays tension-only:
+    ``"symbolic"`` (the symbolic user function, for explicit solvers) or ``"active_set"``
+    (a linear spring switched by :class:`webmbs.engine.slack.ActiveSetThreads` after each
+    converged Newton solve, for generalised-alpha). ``tension_only=False`` keeps Exudyn's
+    linear spring law (segments also push); it exists only to measure the cost of the
+    symbolic tension-only law (``webmbs bench``).
     """
+    if thread_law not in ("symbolic", "active_set"):
+        raise ValueError(f"thread_law must be 'symbolic' or 'active_set' (got {thread_law!r})")
     from webmbs.engine import drives as drive_engine
     from webmbs.engine import robots as robot_engine
 
@@ -437,8 +446,12 @@ def build(
     built.robots = robot_engine.add_robots(built, network)
     mbs.Assemble()
     keep = []
+    switched = []
     for k, c in enumerate(springs if tension_only else []):
         if k in drive_segments:
+            continue
+        if thread_law == "active_set" and max(network.segments[k]) < network.n_nodes:
+            switched.append(k)
             continue
         fn = CreateSymbolicUserFunction(mbs, _tension_only_force, "springForceUserFunction", c)
         keep.append(fn)
@@ -452,6 +465,12 @@ def build(
     ).reshape(-1, 3)
     built.keep_alive = keep
     built.drives = runtimes
+    if switched:
+        ids = np.asarray(switched, dtype=np.int64)
+        built.active_set = ActiveSetThreads(
+            built, ids, np.asarray(network.segments)[ids], np.asarray(network.rest_lengths)[ids]
+        )
+        built.active_set.apply()  # threads slack at the start begin switched off
     if runtimes:
         built.pre_step_hooks.append(drive_engine.drive_hook(built, network))
     if built.robots:

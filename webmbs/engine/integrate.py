@@ -207,6 +207,11 @@ def integrate(
     )
     built.step_size = h
     mbs = built.mbs
+    if built.active_set is not None:
+        # repeat a step whenever a thread switched (webmbs.engine.slack)
+        settings.timeIntegration.discontinuous.iterationTolerance = 0.5
+        settings.timeIntegration.discontinuous.maxIterations = solver.switch_iterations
+        mbs.SetPostNewtonUserFunction(built.active_set)
     idx = built.ode2_index
     ref = built.reference
 

@@ -300,7 +300,9 @@ def explicit_solver(
             h omega = 2.83 (default 3: h omega_max = 1.5).
         samples_per_spin: stored samples per spin period, >= 4.
     """
-    return model.solver(slack=True, step_factor=step_factor, samples_per_spin=samples_per_spin)
+    return model.solver(
+        slack=True, explicit=True, step_factor=step_factor, samples_per_spin=samples_per_spin
+    )
 
 
 def stability_sweep(

@@ -64,7 +64,7 @@ from webmbs.model.bodies import RigidBody
 from webmbs.model.mmet import MotorDrive
 from webmbs.model.network import PointMassNetwork, segment_damping
 from webmbs.orbit import Orbit
-from webmbs.solver import AXIAL_STEP_FACTOR, SolverSettings, default_solver
+from webmbs.solver import AXIAL_STEP_FACTOR, SolverSettings
 from webmbs.web.equilibrium import WebEquilibrium, centrifugal_equilibrium
 from webmbs.web.hub import check_hub_radius, equivalent_mesh, hub_network, network_path
 from webmbs.web.mesh import WebMesh
@@ -269,48 +269,64 @@ class WebSystem:
     def solver(
         self,
         frame: str = "orbital",
-        steps_per_spin: int = 400,
+        steps_per_spin: int | None = None,
         *,
         slack: bool = False,
+        explicit: bool = False,
         step_factor: float = 3.0,
         samples_per_spin: int = 100,
     ) -> SolverSettings:
         """Integrator settings that suit a spinning web, ``samples_per_spin`` samples per spin.
 
-        - A taut web (``slack=False``) in the orbital or Hill frame: generalised-alpha with
-          ``steps_per_spin`` steps per spin period. Measured on the 20 m, 8 x 8 Dyneema web
-          of ``models/square_web_spin.py``: at 400 steps per spin its spin rate and peak
-          tension match RK44 at the axial step (5.7e-5 s, 44 times the cost) to 1e-5 over
-          half a spin.
-        - A web whose threads go slack (robots, asymmetry, a start from the rest shape):
-          ``slack=True``, RK44 at ``step_factor`` times the axial step ``0.5 / omega_max``
-          (default h omega_max = 1.5; RK4 is stable to 2.83). Generalised-alpha at 400 and
-          4000 steps per spin measured wrong there: a 4 x 4 web with a 20 g robot collapsed
-          (90 % slack, 650 N) where RK44 at 1x and 4x the axial step agreed to 3 digits
-          (0.041 m offset, 5.03 N), and it took 7-12 Newton iterations per step.
-        - The inertial frame: RK44 at the axial step (``webmbs.solver.default_solver``),
-          where generalised-alpha would leak 7e6 m coordinates' error into the motion.
+        - A taut web (``slack=False``) in the orbital or Hill frame: generalised-alpha
+          (spectral radius 0.8) with ``steps_per_spin`` (default 400) steps per spin
+          period. Measured on
+          the 20 m, 8 x 8 Dyneema web of ``models/square_web_spin.py``: at 400 steps per
+          spin its spin rate and peak tension match RK44 at the axial step (5.7e-5 s, 44
+          times the cost) to 1e-5 over half a spin.
+        - A web whose threads go slack (robots, asymmetry, a start from the rest shape),
+          ``slack=True``: generalised-alpha with spectral radius 0 and the threads' active
+          set (:mod:`webmbs.engine.slack`), ``steps_per_spin`` (default 800) steps per
+          spin. Measured on the 6 x 6 reference web with four 0.5 kg robots over one spin
+          against RK44 at 1.5 / omega_max (55 000 steps): the CoM offset 0.11988 /
+          0.12009 / 0.12018 / 0.12022 m at 400 / 800 / 1600 / 3200 steps per spin against
+          0.12027 m (first order, from the switching), peak tension within 1e-5. The
+          spin rate carries the scheme's start-up error, O(h^2): 1.1e-4 at 400 steps
+          per spin, 3e-5 at 800. Spectral radius 0.5 and 0.8 made the 400-node web
+          collapse (0.8 also the 6 x 6 one at 1600 steps per spin); 0 stayed stable from
+          200 to 3200.
+        - ``explicit=True``, and always in the inertial frame: RK44. With ``slack`` at
+          ``step_factor`` times the axial step ``0.5 / omega_max`` (default
+          h omega_max = 1.5; RK4 is stable to 2.83); without, the axial step
+          (as :func:`webmbs.solver.default_solver`). Generalised-alpha would leak the inertial
+          frame's 7e6 m coordinates' error into the motion.
         """
         v.one_of("frame", frame, ("orbital", "hill", "inertial"))
+        if steps_per_spin is None:
+            steps_per_spin = 800 if slack else 400
         steps = v.integer_at_least("steps_per_spin", steps_per_spin, 20)
         samples = v.integer_at_least("samples_per_spin", samples_per_spin, 4)
         factor = v.in_range(
             "step_factor", step_factor, 0.0, 2.8 / AXIAL_STEP_FACTOR, low_open=True
         )
-        if not isinstance(slack, bool):
-            raise InputError(f"'slack' must be True or False (got {slack!r})")
+        for name, flag in (("slack", slack), ("explicit", explicit)):
+            if not isinstance(flag, bool):
+                raise InputError(f"'{name}' must be True or False (got {flag!r})")
         interval = self.spin_period / samples
-        if frame == "inertial" or slack:
+        if frame == "inertial" or explicit:
             omega_max = self.network().highest_axial_frequency()
-            if frame == "inertial" and not slack:
-                step = default_solver(omega_max, self.orbit.period, frame).step
-            else:
-                step = factor * AXIAL_STEP_FACTOR / omega_max if omega_max > 0 else interval
+            # the axial step 0.5 / omega_max of default_solver, times step_factor if slack
+            scale = (factor if slack else 1.0) * AXIAL_STEP_FACTOR
+            step = scale / omega_max if omega_max > 0 else interval
             step = interval / max(1, math.ceil(interval / min(step, interval) - 1e-9))
             return SolverSettings(method="RK44", step=step, output_interval=interval)
         step = self.spin_period / steps
         return SolverSettings(
-            method="GeneralizedAlpha", step=step, output_interval=max(step, interval)
+            method="GeneralizedAlpha",
+            step=step,
+            output_interval=max(step, interval),
+            spectral_radius=0.0 if slack else 0.8,
+            thread_law="active_set",
         )
 
     # -- discretisation ----------------------------------------------------------------------
