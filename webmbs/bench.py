@@ -40,7 +40,8 @@ class BenchCase:
     tension_only: bool = True
     target_wall_s: float | None = None  # issue 2 targets: dumbbell 0.05 s/orbit, tether 5 s
     spins: float | None = None  # a web's run in its spin periods (instead of ``orbits``)
-    slack: bool = False  # a web: WebSystem.solver(slack=True) (RK44) instead of its default
+    slack: bool = False  # a web: WebSystem.solver(slack=True) instead of its taut default
+    explicit: bool = False  # a web: WebSystem.solver(explicit=True) (RK44)
     repeat: int | None = None  # fewer repeats than the run's for the long cases
 
 
@@ -163,6 +164,20 @@ def _robot_case(n: int) -> BenchCase:
         0.0,
         spins=0.05,
         slack=True,
+        explicit=True,
+        repeat=1,
+    )
+
+
+def _robot_case_implicit(n: int) -> BenchCase:
+    return BenchCase(
+        f"web_121_nodes_{n}_robots_1_spin",
+        f"10 x 10 web (121 nodes) with {n} crawling robots, one spin with the slack web's "
+        "default solver (generalised-alpha, spectral radius 0, threads' active set)",
+        lambda n=n: _web(10, n),
+        0.0,
+        spins=1.0,
+        slack=True,
         repeat=1,
     )
 
@@ -233,15 +248,28 @@ CASES = (
     ),
     BenchCase(
         "web_400_nodes_4_robots_0.02_spin",
-        "the same web with 4 robots crawling, RK44 at the threads' step (robots slacken "
-        "the net; generalised-alpha is wrong there), 0.02 spin; wall_per_spin_s extrapolates",
+        "the same web with 4 robots crawling, RK44 at the threads' step with the symbolic "
+        "tension-only law (the explicit reference), 0.02 spin; wall_per_spin_s extrapolates",
         lambda: web_400(4),
         0.0,
         spins=0.02,
         slack=True,
+        explicit=True,
+        repeat=1,
+    ),
+    BenchCase(
+        "web_400_nodes_4_robots_1_spin",
+        "the same web with 4 robots crawling, one spin with the slack web's default solver: "
+        "generalised-alpha (spectral radius 0, 800 steps per spin) with the threads' "
+        "active set (webmbs.engine.slack)",
+        lambda: web_400(4),
+        0.0,
+        spins=1.0,
+        slack=True,
         repeat=1,
     ),
     *(_robot_case(n) for n in (0, 1, 4, 16)),
+    *(_robot_case_implicit(n) for n in (0, 1, 4, 16)),
 )
 
 
@@ -266,7 +294,7 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
         duration = case.orbits * sim.orbit_period
     else:  # a web: its own solver, a time in spin periods
         spin_period = model.spin_period
-        solver = model.solver(case.frame, slack=case.slack)
+        solver = model.solver(case.frame, slack=case.slack, explicit=case.explicit)
         sim = wm.Simulation(model, frame=case.frame, solver=solver)
         duration = case.spins * spin_period
     repeat = repeat if case.repeat is None else min(repeat, case.repeat)
