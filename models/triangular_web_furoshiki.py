@@ -9,7 +9,7 @@ at most 0.5 kg) moved on it. This model: a 14 m equilateral Dyneema net (0.5 mm 
 The 0.5 kg robot crawls at 0.05 m/s along the grid from a node next to the hub to a corner.
 
 The triangular lattice does not pretension cleanly by spinning (McKenzie 2010, ch. 6): the
-threads across the corners' load go slack, so the run uses RK44 at the threads' step
+threads across the corners' load go slack, so the run uses the slack web's implicit solver
 (``WebSystem.solver(slack=True)``). The script writes the stability metrics and verdict,
 the web as PLY, and the results.
 

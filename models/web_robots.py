@@ -6,7 +6,7 @@ crawl at 0.1 m/s toward the four corners (symmetric), or all four toward one cor
 (asymmetric). The robots' inertia
 and drive reaction act on the web (``webmbs.engine.robots``); the script writes the
 centre-of-mass offset from the hub and the stability verdict of each case. The robots'
-loads slacken the light net around their paths, so it runs RK44 at the threads' step
+loads slacken the light net around their paths, so it runs the slack web's implicit solver
 (``WebSystem.solver(slack=True)``).
 
 python models/web_robots.py [--quick] [--out DIR]
@@ -37,7 +37,7 @@ duration = (0.1 if args.quick else 4.0) * period
 curves, rows = [], []
 for name, robots in cases.items():
     model = with_robots(web, robots)
-    # the robots slacken the light net around their paths: RK44 (WebSystem.solver notes)
+    # the robots slacken the light net: the slack solver (WebSystem.solver notes)
     sim = wm.Simulation(model, frame="orbital", solver=web.solver("orbital", slack=True))
     res = sim.run(duration=duration)
     st = web_stability(res, sim.network.masses, mesh.hub, areas=mesh.thread_area)

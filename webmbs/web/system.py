@@ -292,7 +292,12 @@ class WebSystem:
           0.12009 / 0.12018 / 0.12022 m at 400 / 800 / 1600 / 3200 steps per spin against
           0.12027 m (first order, from the switching), peak tension within 1e-5. The
           spin rate carries the scheme's start-up error, O(h^2): 1.1e-4 at 400 steps
-          per spin, 3e-5 at 800. Spectral radius 0.5 and 0.8 made the 400-node web
+          per spin, 3e-5 at 800. On the 401-node web with four robots over one spin
+          (7.3 s against 438 s) slack fraction, peak tension and CoM offset agree sample
+          by sample until the robots break the symmetry at t = 10 s; after it RK44's
+          axial modes ring (46 % of the threads momentarily slack, +1.4 % peak tension)
+          where this solver damps them (8-9 %): for snap loads use ``explicit=True``.
+          Spectral radius 0.5 and 0.8 made the 400-node web
           collapse (0.8 also the 6 x 6 one at 1600 steps per spin); 0 stayed stable from
           200 to 3200.
         - ``explicit=True``, and always in the inertial frame: RK44. With ``slack`` at
