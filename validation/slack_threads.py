@@ -29,7 +29,10 @@ from webmbs.web.stability import web_stability
 MASS, STIFFNESS, REST, GAP, SPEED = 1.0, 1e4, 10.0, 0.1, 0.1  # [kg] [N/m] [m] [m] [m/s]
 
 
-def _snap(ctx: Context) -> list[CaseResult]:
+def snapping_pair() -> tuple[wm.PointMassNetwork, OrbitalFrame]:
+    """Two 1 kg masses 9.9 m apart along-track in the Hill frame of a 500 km orbit,
+    separating at 0.1 m/s on a slack 10 m thread (k = 1e4 N/m, undamped): it catches at
+    t = 1 s and snaps them back."""
     orbit = wm.Orbit.circular(altitude=500e3)
     r0, v0 = orbit.state()
     frame = OrbitalFrame.for_state(r0, v0, orbit.mu, linear=True)
@@ -51,14 +54,26 @@ def _snap(ctx: Context) -> list[CaseResult]:
         strengths=np.full(1, np.nan),
         mu=orbit.mu,
     )
-    solver = wm.SolverSettings(
-        method="GeneralizedAlpha", step=1e-3, output_interval=1e-3, spectral_radius=0.0
-    )
+    return net, frame
+
+
+def snap(solver: wm.SolverSettings, duration: float = 2.0):
+    """Run :func:`snapping_pair`; return times [s], thread length [m], separation rate
+    [m/s] and the built system (its ``active_set`` counts the switches)."""
+    net, frame = snapping_pair()
     built = engine.build(net, frame, thread_law=solver.engine_thread_law)
-    traj = engine.integrate(built, solver, 2.0)
+    traj = engine.integrate(built, solver, duration)
     chord = traj.positions[:, 1] - traj.positions[:, 0]
     length = np.linalg.norm(chord, axis=1)
     rate = np.einsum("ij,ij->i", traj.velocities[:, 1] - traj.velocities[:, 0], chord) / length
+    return traj.time, length, rate, built
+
+
+def _snap(ctx: Context) -> list[CaseResult]:
+    solver = wm.SolverSettings(
+        method="GeneralizedAlpha", step=1e-3, output_interval=1e-3, spectral_radius=0.0
+    )
+    _, length, rate, built = snap(solver)
     stretch = float((length - REST).max())
     expected = SPEED * np.sqrt(MASS / 2 / STIFFNESS)
     detail = (

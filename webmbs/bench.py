@@ -155,29 +155,23 @@ def _web(divisions: int, n_robots: int):
     return with_robots(web, robots)
 
 
-def _robot_case(n: int) -> BenchCase:
+def _robot_case(n: int, explicit: bool) -> BenchCase:
+    """The 121-node web with ``n`` robots: 0.05 spin of RK44 at the threads' step (the cost
+    of the robots' pre-step and masses), or one spin of the slack web's implicit solver."""
+    if explicit:
+        name, spins = f"web_121_nodes_{n}_robots_0.05_spin", 0.05
+        how = "RK44 at the threads' step (robots slacken the net), 0.05 spin"
+    else:
+        name, spins = f"web_121_nodes_{n}_robots_1_spin", 1.0
+        how = "one spin of the slack web's implicit solver (generalised-alpha, active set)"
     return BenchCase(
-        f"web_121_nodes_{n}_robots_0.05_spin",
-        f"10 x 10 web (121 nodes) with {n} crawling robots, RK44 at the threads' step "
-        "(robots slacken the net), 0.05 spin: the cost of the robots' pre-step and masses",
+        name,
+        f"10 x 10 web (121 nodes) with {n} crawling robots, {how}",
         lambda n=n: _web(10, n),
         0.0,
-        spins=0.05,
+        spins=spins,
         slack=True,
-        explicit=True,
-        repeat=1,
-    )
-
-
-def _robot_case_implicit(n: int) -> BenchCase:
-    return BenchCase(
-        f"web_121_nodes_{n}_robots_1_spin",
-        f"10 x 10 web (121 nodes) with {n} crawling robots, one spin with the slack web's "
-        "default solver (generalised-alpha, spectral radius 0, threads' active set)",
-        lambda n=n: _web(10, n),
-        0.0,
-        spins=1.0,
-        slack=True,
+        explicit=explicit,
         repeat=1,
     )
 
@@ -268,8 +262,8 @@ CASES = (
         slack=True,
         repeat=1,
     ),
-    *(_robot_case(n) for n in (0, 1, 4, 16)),
-    *(_robot_case_implicit(n) for n in (0, 1, 4, 16)),
+    *(_robot_case(n, explicit=True) for n in (0, 1, 4, 16)),
+    *(_robot_case(n, explicit=False) for n in (0, 1, 4, 16)),
 )
 
 

@@ -158,17 +158,30 @@ def write_mmet_figures(results: Results, folder: str | Path, title: str = "") ->
     ]
     if not panels:
         return []
-    t = results.time / 3600.0
+    title = f"{title} facility spin and motor".strip()
+    path = Path(folder) / "spin.png"
+    return [_stacked(results, results.time / 3600.0, panels, "time [h]", title, path)]
+
+
+def _stacked(
+    series: Results,
+    t: np.ndarray,
+    rows: list[tuple[str, str, float]],
+    xlabel: str,
+    title: str,
+    path: Path,
+) -> Path:
+    """One panel per ``(name, label, scale)`` row of ``series`` against ``t``, stacked."""
     fig, axes = plt.subplots(
-        len(panels), 1, figsize=(7.5, 2.3 * len(panels)), sharex=True, squeeze=False
+        len(rows), 1, figsize=(7.5, 2.4 * len(rows)), sharex=True, squeeze=False
     )
-    for ax, (name, label, scale) in zip(axes[:, 0], panels, strict=True):
-        ax.plot(t, results[name].values * scale, lw=0.9)
+    for ax, (name, label, scale) in zip(axes[:, 0], rows, strict=True):
+        ax.plot(t, series[name].values * scale, lw=0.9)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("time [h]")
-    axes[0, 0].set_title(f"{title} facility spin and motor".strip())
-    return [save_figure(fig, Path(folder) / "spin.png")]
+    axes[-1, 0].set_xlabel(xlabel)
+    axes[0, 0].set_title(title)
+    return save_figure(fig, path)
 
 
 def web_metrics(results: Results) -> Results:
@@ -206,16 +219,9 @@ def write_web_figure_set(results: Results, folder: str | Path, title: str = "") 
 
     def panels(file: str, names: list[tuple[str, str, float]], what: str) -> None:
         rows = [(n, lab, sc) for n, lab, sc in names if n in metrics]
-        fig, axes = plt.subplots(
-            len(rows), 1, figsize=(7.5, 2.4 * len(rows)), sharex=True, squeeze=False
+        paths.append(
+            _stacked(metrics, t, rows, "time [s]", f"{title} {what}".strip(), folder / file)
         )
-        for ax, (name, label, scale) in zip(axes[:, 0], rows, strict=True):
-            ax.plot(t, metrics[name].values * scale, lw=0.9)
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-        axes[-1, 0].set_xlabel("time [s]")
-        axes[0, 0].set_title(f"{title} {what}".strip())
-        paths.append(save_figure(fig, folder / file))
 
     panels(
         "com_offset.png",
