@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from webmbs.cli import main as webmbs_main
 from webmbs.errors import InputError
 from webmbs.studies import (
     CaseRecord,
@@ -358,7 +359,7 @@ def test_spec_runs_through_the_command(scheduler, tmp_path, capsys):
     case makes the exit status 1; --quick applies the [quick] table."""
     out = tmp_path / "study"
     spec = _spec(tmp_path, SPEC.format(out=out, scheduler=scheduler))
-    assert cli.run(_args(spec, no_progress=True)) == 1
+    assert webmbs_main(["study", str(spec), "--no-progress"]) == 1  # through `webmbs`
     table = StudyTable.load(out)
     design = latin_hypercube([X, Parameter("y", "rad/s", 0.1, 1.0, log=True)], 6, seed=3)
     assert table.design.to_json() == design.to_json()
