@@ -293,7 +293,8 @@ def integrate(
                 reason = str(exc) or type(exc).__name__
             else:
                 reason = "the solver did not converge"
-            steps += int(engine.it.currentStepIndex)
+            # Exudyn's step index after a chunk is one past the steps it took
+            steps += int(engine.it.currentStepIndex) - 1
             if built.stop_reason:  # a hook stopped the run before its next step
                 # Exudyn has already advanced its clock to the end of the step it refused;
                 # the state is still the one at that step's start
