@@ -1,60 +1,105 @@
 """Free deployment against a braked reel: a daughter ejected from the mother at 3 m/s.
 
-The cable (Dyneema, 1 mm) leaves a drum on the mother; the drum's brake (viscous plus a
-regularised friction preload) slows the payout while the gravity gradient pulls the daughter
-out. The free length is a state of the run, not an input.
+The cable (5 km of Dyneema, 1 mm) leaves a drum on the 200 kg mother; the drum's brake
+(viscous plus a regularised friction preload) slows the payout while the gravity gradient
+pulls the 20 kg daughter out, from 200 m free on a 400 km orbit (orbital frame). The free
+length is a state of the run, not an input.
 
 python models/deploy_brake.py [--quick] [--out DIR]
+webmbs run models/deploy_brake.py [--param brake_coefficient=0.8 ...] [--orbits N | --t-end S]
 """
+
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
 import webmbs as wm
+from webmbs.modelscript import resolve_parameters
 from webmbs.plotting import compare_plot
 from webmbs.scripting import script_args
 from webmbs.units import deg, km
 
-args = script_args(__doc__)
+# name: (default, unit, description), SI
+PARAMETERS = {
+    "altitude": (400 * km, "m", "altitude of the circular orbit"),
+    "cable_length": (5 * km, "m", "whole cable, free plus stored on the drum"),
+    "diameter": (1e-3, "m", "cable diameter"),
+    "material": ("dyneema", "-", "cable material (webmbs.materials)"),
+    "n_segments": (4, "-", "cable segments"),
+    "damping_ratio": (0.2, "-", "axial damping ratio of the cable"),
+    "mother_mass": (200.0, "kg", "mother mass (end A, carries the drum)"),
+    "daughter_mass": (20.0, "kg", "daughter mass (end B)"),
+    "initial_length": (200.0, "m", "free length at the start (and its lower bound)"),
+    "ejection_speed": (3.0, "m/s", "payout rate at the start"),
+    "drum_inertia": (0.02, "kg m^2", "drum moment of inertia"),
+    "drum_radius": (0.1, "m", "drum radius"),
+    "brake_coefficient": (0.4, "N s/m", "viscous coefficient of the brake"),
+    "brake_preload": (0.05, "N", "friction preload of the brake"),
+    "orbits": (0.25, "-", "default run length in orbit periods"),
+}
 
-drum = wm.ReelDrum(
-    inertia=0.02,  # [kg m^2]
-    radius=0.1,  # [m]
-    law=wm.ViscousBrake(coefficient=0.4, preload=0.05),
-)
-system = wm.TetherSystem(
-    orbit=wm.Orbit.circular(altitude=400 * km),
-    tether=wm.Tether.from_material(
-        wm.material("dyneema"), 5 * km, diameter=1e-3, n_segments=4, damping_ratio=0.2
-    ),
-    end_a=wm.PointMass(200.0, "mother"),
-    end_b=wm.PointMass(20.0, "daughter"),
-    # the brake only slows the payout, so the free length never falls below its start
-    reel=wm.Reel(200.0, drum=drum, initial_rate=3.0, min_length=200.0),
-)
-sim = wm.Simulation(system, frame="orbital")
-results = sim.run(orbits=0.02 if args.quick else 0.25)
 
-free = results["free_length"].values
-rate = results["free_length_rate"].values
-print(
-    f"{sim.solver.method} h = {sim.solver.step:.3g} s, {results.metadata['steps']} steps in "
-    f"{results.metadata['wall_time_s']:.1f} s"
-)
-print(
-    f"free length {free[0]:.0f} -> {free[-1]:.1f} m, payout rate {rate[0]:.2f} -> "
-    f"{rate[-1]:.3f} m/s, peak reel force {results['reel_force'].values.max():.3f} N, "
-    f"psi at the end {results['psi'].values[-1] / deg:.2f} deg"
-)
-mass = results["total_mass"].values
-print(f"total mass {mass[0]:.6f} kg, drift {np.ptp(mass):.1e} kg")
-t = results.time
-path = compare_plot(
-    args.out / "deploy_brake.png",
-    "Braked deployment: free length and payout rate",
-    [(t, free / 100.0, "free length [100 m]"), (t, rate, "payout rate [m/s]")],
-    "time [s]",
-    "",
-    error=(t, results["reel_force"].values, "reel (brake) force [N]"),
-)
-results.save(args.out / "deploy_brake.npz")
-print(f"wrote {path}")
+def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
+    """The braked deployment in the orbital frame, and its run length [s]."""
+    drum = wm.ReelDrum(
+        inertia=p["drum_inertia"],
+        radius=p["drum_radius"],
+        law=wm.ViscousBrake(coefficient=p["brake_coefficient"], preload=p["brake_preload"]),
+    )
+    system = wm.TetherSystem(
+        orbit=wm.Orbit.circular(altitude=p["altitude"]),
+        tether=wm.Tether.from_material(
+            wm.material(p["material"]),
+            p["cable_length"],
+            diameter=p["diameter"],
+            n_segments=p["n_segments"],
+            damping_ratio=p["damping_ratio"],
+        ),
+        end_a=wm.PointMass(p["mother_mass"], "mother"),
+        end_b=wm.PointMass(p["daughter_mass"], "daughter"),
+        # the brake only slows the payout, so the free length never falls below its start
+        reel=wm.Reel(
+            p["initial_length"],
+            drum=drum,
+            initial_rate=p["ejection_speed"],
+            min_length=p["initial_length"],
+        ),
+    )
+    sim = wm.Simulation(system, frame="orbital")
+    return sim, p["orbits"] * sim.orbit_period
+
+
+def main() -> None:
+    args = script_args(__doc__)
+    sim, duration = build(resolve_parameters(PARAMETERS))
+    results = sim.run(0.02 * sim.orbit_period if args.quick else duration)
+
+    free = results["free_length"].values
+    rate = results["free_length_rate"].values
+    print(
+        f"{sim.solver.method} h = {sim.solver.step:.3g} s, {results.metadata['steps']} steps in "
+        f"{results.metadata['wall_time_s']:.1f} s"
+    )
+    print(
+        f"free length {free[0]:.0f} -> {free[-1]:.1f} m, payout rate {rate[0]:.2f} -> "
+        f"{rate[-1]:.3f} m/s, peak reel force {results['reel_force'].values.max():.3f} N, "
+        f"psi at the end {results['psi'].values[-1] / deg:.2f} deg"
+    )
+    mass = results["total_mass"].values
+    print(f"total mass {mass[0]:.6f} kg, drift {np.ptp(mass):.1e} kg")
+    t = results.time
+    path = compare_plot(
+        args.out / "deploy_brake.png",
+        "Braked deployment: free length and payout rate",
+        [(t, free / 100.0, "free length [100 m]"), (t, rate, "payout rate [m/s]")],
+        "time [s]",
+        "",
+        error=(t, results["reel_force"].values, "reel (brake) force [N]"),
+    )
+    results.save(args.out / "deploy_brake.npz")
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()

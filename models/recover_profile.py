@@ -2,61 +2,113 @@
 variable-length Lagrangian reference.
 
 A smooth (quintic: zero rate and acceleration at both ends) and an exponential
-(l' = c n l, c = -0.25) retrieval; retrieval pumps the libration up, which the Lagrangian
-with the length as a coordinate predicts.
+(l' = c n l, c = -0.25) retrieval of a 0.5 mm Dyneema tether between a 500 kg station and a
+50 kg capsule on a 400 km orbit (orbital frame), started 5 deg off the local vertical;
+retrieval pumps the libration up, which the Lagrangian with the length as a coordinate
+predicts. ``webmbs run`` runs one profile (the ``profile`` parameter).
 
 python models/recover_profile.py [--quick] [--out DIR]
+webmbs run models/recover_profile.py [--param profile=exponential ...] [--orbits N | --t-end S]
 """
+
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
 import webmbs as wm
 from webmbs import analytic
+from webmbs.modelscript import resolve_parameters
 from webmbs.plotting import compare_plot
 from webmbs.scripting import script_args
 from webmbs.units import deg, km
 
-args = script_args(__doc__)
-
-orbit = wm.Orbit.circular(altitude=400 * km)
-n, period = orbit.mean_motion, orbit.period
-duration = 1.47  # orbits: the exponential profile reaches 2 km then
-orbits = 0.3 if args.quick else duration
-profiles = {
-    "quintic": wm.QuinticLength(20 * km, 2 * km, 0.0, duration * period),
-    "exponential": wm.ExponentialLength(length0=20 * km, c=-0.25, n=n),
+# name: (default, unit, description), SI
+PARAMETERS = {
+    "profile": ("quintic", "-", "retrieval profile: quintic or exponential"),
+    "altitude": (400 * km, "m", "altitude of the circular orbit"),
+    "initial_length": (20 * km, "m", "tether length, all of it free at the start"),
+    "final_length": (2 * km, "m", "free length at the end of the quintic profile"),
+    "retrieval_orbits": (1.47, "-", "duration of the quintic profile in orbit periods"),
+    "c": (-0.25, "-", "rate constant of the exponential profile, l' = c n l"),
+    "min_length": (1.5 * km, "m", "the run stops below this free length"),
+    "diameter": (0.5e-3, "m", "tether diameter"),
+    "material": ("dyneema", "-", "tether material (webmbs.materials)"),
+    "n_segments": (5, "-", "tether segments"),
+    "damping_ratio": (0.1, "-", "axial damping ratio of the tether"),
+    "station_mass": (500.0, "kg", "station mass (end A)"),
+    "capsule_mass": (50.0, "kg", "capsule mass (end B)"),
+    "psi0": (5 * deg, "rad", "initial in-plane angle from the local vertical"),
+    # the exponential profile reaches 2 km after 1.47 orbits
+    "orbits": (1.47, "-", "default run length in orbit periods"),
 }
-curves, errors = [], []
-for name, profile in profiles.items():
+PROFILES = ("quintic", "exponential")
+
+
+def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
+    """The retrieval along one profile in the orbital frame, and its run length [s]."""
+    orbit = wm.Orbit.circular(altitude=p["altitude"])
+    if p["profile"] == "quintic":
+        profile = wm.QuinticLength(
+            p["initial_length"], p["final_length"], 0.0, p["retrieval_orbits"] * orbit.period
+        )
+    elif p["profile"] == "exponential":
+        profile = wm.ExponentialLength(length0=p["initial_length"], c=p["c"], n=orbit.mean_motion)
+    else:
+        raise wm.InputError(
+            f"parameter 'profile' must be one of {list(PROFILES)} (got {p['profile']!r})"
+        )
     system = wm.TetherSystem(
         orbit=orbit,
         tether=wm.Tether.from_material(
-            wm.material("dyneema"), 20 * km, diameter=0.5e-3, n_segments=5, damping_ratio=0.1
+            wm.material(p["material"]),
+            p["initial_length"],
+            diameter=p["diameter"],
+            n_segments=p["n_segments"],
+            damping_ratio=p["damping_ratio"],
         ),
-        end_a=wm.PointMass(500.0, "station"),
-        end_b=wm.PointMass(50.0, "capsule"),
-        attitude=wm.Attitude(psi=5 * deg),
-        reel=wm.Reel(20 * km, profile=profile, min_length=1.5 * km),
+        end_a=wm.PointMass(p["station_mass"], "station"),
+        end_b=wm.PointMass(p["capsule_mass"], "capsule"),
+        attitude=wm.Attitude(psi=p["psi0"]),
+        reel=wm.Reel(p["initial_length"], profile=profile, min_length=p["min_length"]),
     )
-    results = wm.Simulation(system, frame="orbital").run(orbits=orbits)
-    reference = analytic.integrate_deployment(n, 5 * deg, 0.0, results.time, length=profile)
-    psi, psi_ref = results["psi"].values, reference["psi"].values
-    print(
-        f"{name}: {results['free_length'].values[-1] / km:.2f} km at the end; psi "
-        f"{psi[-1] / deg:+.2f} deg (Lagrangian {psi_ref[-1] / deg:+.2f}); max |psi - psi_ref| "
-        f"= {np.max(np.abs(psi - psi_ref)) / deg:.3f} deg; peak tension "
-        f"{results['tension'].values.max():.3f} N"
+    sim = wm.Simulation(system, frame="orbital")
+    return sim, p["orbits"] * sim.orbit_period
+
+
+def main() -> None:
+    args = script_args(__doc__)
+    curves, errors = [], []
+    for name in PROFILES:
+        params = resolve_parameters(PARAMETERS, [f"profile={name}"])
+        sim, duration = build(params)
+        system = sim.model
+        n, period = system.orbit.mean_motion, system.orbit.period
+        results = sim.run(0.3 * period if args.quick else duration)
+        reference = analytic.integrate_deployment(
+            n, params["psi0"], 0.0, results.time, length=system.reel.profile
+        )
+        psi, psi_ref = results["psi"].values, reference["psi"].values
+        print(
+            f"{name}: {results['free_length'].values[-1] / km:.2f} km at the end; psi "
+            f"{psi[-1] / deg:+.2f} deg (Lagrangian {psi_ref[-1] / deg:+.2f}); max |psi - "
+            f"psi_ref| = {np.max(np.abs(psi - psi_ref)) / deg:.3f} deg; peak tension "
+            f"{results['tension'].values.max():.3f} N"
+        )
+        x = results.time / period
+        curves += [(x, psi / deg, f"{name}: Exudyn"), (x, psi_ref / deg, f"{name}: Lagrangian")]
+        errors.append((x, np.abs(psi - psi_ref) / deg))
+        results.save(args.out / f"recover_{name}.npz")
+    path = compare_plot(
+        args.out / "recover_profile.png",
+        "Recovery 20 -> 2 km: in-plane angle",
+        curves,
+        "time [orbits]",
+        "psi [deg]",
+        error=(errors[0][0], errors[0][1], "|error| quintic [deg]"),
     )
-    x = results.time / period
-    curves += [(x, psi / deg, f"{name}: Exudyn"), (x, psi_ref / deg, f"{name}: Lagrangian")]
-    errors.append((x, np.abs(psi - psi_ref) / deg))
-    results.save(args.out / f"recover_{name}.npz")
-path = compare_plot(
-    args.out / "recover_profile.png",
-    "Recovery 20 -> 2 km: in-plane angle",
-    curves,
-    "time [orbits]",
-    "psi [deg]",
-    error=(errors[0][0], errors[0][1], "|error| quintic [deg]"),
-)
-print(f"wrote {path}")
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,69 +1,127 @@
 """Four robots crawling on a spinning square web: symmetric and asymmetric paths.
 
 A 20 m Dyneema web (10 x 10 cells, 121 nodes; 6 x 6 with --quick) with 2 kg corner
-satellites and a 10 kg hub spins at 0.5 rad/s. Four 0.5 kg robots start at the hub and
-crawl at 0.1 m/s toward the four corners (symmetric), or all four toward one corner
-(asymmetric). The robots' inertia
-and drive reaction act on the web (``webmbs.engine.robots``); the script writes the
-centre-of-mass offset from the hub and the stability verdict of each case. The robots'
-loads slacken the light net around their paths, so it runs the slack web's implicit solver
-(``WebSystem.solver(slack=True)``).
+satellites and a 10 kg hub spins at 0.5 rad/s on a 500 km orbit. Four 0.5 kg robots start
+at the hub and crawl at 0.1 m/s toward the four corners (symmetric), or all four toward one
+corner, 5 s apart (asymmetric). The robots' inertia and drive reaction act on the web
+(``webmbs.engine.robots``); the script writes the centre-of-mass offset from the hub and the
+stability verdict of each case. The robots' loads slacken the light net around their
+paths, so it runs the slack web's implicit solver (``WebSystem.solver(slack=True)``).
+``webmbs run`` runs one case (the ``case`` parameter).
 
 python models/web_robots.py [--quick] [--out DIR]
+webmbs run models/web_robots.py [--param case=asymmetric --param divisions=6 ...] [--t-end S]
 """
+
+from collections.abc import Mapping
+from typing import Any
 
 import webmbs as wm
 from webmbs.model.robots import Robot, with_robots
+from webmbs.modelscript import resolve_parameters
 from webmbs.plotting import compare_plot
 from webmbs.scripting import script_args
-from webmbs.web import graph_route
-from webmbs.web.reference import reference_web
+from webmbs.units import km
+from webmbs.web import WebSystem, graph_route, square_web
 from webmbs.web.stability import web_stability
 
-args = script_args(__doc__)
-
-web = reference_web(6 if args.quick else 10)
-mesh = web.mesh
-period = web.spin_period
-routes = [graph_route(mesh, mesh.hub, corner) for corner in mesh.corners]
-cases = {
-    "symmetric": [Robot(f"r{k}", 0.5, routes[k], speed=0.1, acceleration=0.02) for k in range(4)],
-    "asymmetric": [
-        Robot(f"r{k}", 0.5, routes[0], speed=0.1, start_time=5.0 * k, acceleration=0.02)
-        for k in range(4)
-    ],
+# name: (default, unit, description), SI
+PARAMETERS = {
+    "case": ("symmetric", "-", "symmetric (one robot per corner) or asymmetric (all to one)"),
+    "altitude": (500 * km, "m", "altitude of the circular orbit"),
+    "side": (20.0, "m", "side of the square web"),
+    "divisions": (10, "-", "cells along each side"),
+    "material": ("dyneema", "-", "thread material (webmbs.materials)"),
+    "thread_diameter": (0.5e-3, "m", "thread diameter"),
+    "spin_rate": (0.5, "rad/s", "spin rate relative to the orbital frame, about the normal"),
+    "corner_masses": (2.0, "kg", "mass of each corner satellite"),
+    "hub_mass": (10.0, "kg", "hub mass"),
+    "damping_ratio": (0.05, "-", "axial damping ratio of the threads"),
+    "robot_mass": (0.5, "kg", "mass of each of the four robots"),
+    "robot_speed": (0.1, "m/s", "crawl speed"),
+    "robot_acceleration": (0.02, "m/s^2", "speed ramp at start and stop"),
+    "start_interval": (5.0, "s", "asymmetric case: time between the robots' starts"),
+    "spins": (4.0, "-", "default run length in spin periods"),
 }
-duration = (0.1 if args.quick else 4.0) * period
-curves, rows = [], []
-for name, robots in cases.items():
-    model = with_robots(web, robots)
+CASES = ("symmetric", "asymmetric")
+
+
+def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
+    """One case's web with its robots in the orbital frame, and its run length [s]."""
+    if p["case"] not in CASES:
+        raise wm.InputError(f"parameter 'case' must be one of {list(CASES)} (got {p['case']!r})")
+    mesh = square_web(
+        p["side"], p["divisions"], material=p["material"], thread_diameter=p["thread_diameter"]
+    )
+    web = WebSystem(
+        wm.Orbit.circular(altitude=p["altitude"]),
+        mesh,
+        spin_rate=p["spin_rate"],
+        corner_masses=p["corner_masses"],
+        hub_mass=p["hub_mass"],
+        damping_ratio=p["damping_ratio"],
+    )
+    routes = [graph_route(mesh, mesh.hub, corner) for corner in mesh.corners]
+    if p["case"] == "symmetric":
+        paths, starts = routes, [0.0] * 4
+    else:
+        paths, starts = [routes[0]] * 4, [p["start_interval"] * k for k in range(4)]
+    robots = [
+        Robot(
+            f"r{k}",
+            p["robot_mass"],
+            paths[k],
+            speed=p["robot_speed"],
+            start_time=starts[k],
+            acceleration=p["robot_acceleration"],
+        )
+        for k in range(4)
+    ]
     # the robots slacken the light net: the slack solver (WebSystem.solver notes)
-    sim = wm.Simulation(model, frame="orbital", solver=web.solver("orbital", slack=True))
-    res = sim.run(duration=duration)
-    st = web_stability(res, sim.network.masses, mesh.hub, areas=mesh.thread_area)
-    rows.append(
-        f"| {name} | {st.com_offset_in_plane.max():.3g} | {abs(st.com_offset_normal).max():.3g} "
-        f"| {st.slack_fraction.max():.1%} | {st.spin_rate[0]:.4f} -> {st.spin_rate[-1]:.4f} "
-        f"| {st.peak_tension.max():.3g} | {'stable' if st.stable else 'unstable'} |"
+    sim = wm.Simulation(
+        with_robots(web, robots), frame="orbital", solver=web.solver("orbital", slack=True)
     )
-    curves.append((res.time / period, st.com_offset_in_plane, f"{name}: CoM offset in plane"))
-    print(
-        f"{name}: {res.metadata['steps']} steps in {res.metadata['wall_time_s']:.1f} s; {st.reason}"
+    return sim, p["spins"] * web.spin_period
+
+
+def main() -> None:
+    args = script_args(__doc__)
+    curves, rows = [], []
+    for name in CASES:
+        assignments = [f"case={name}", *(["divisions=6"] if args.quick else [])]
+        sim, duration = build(resolve_parameters(PARAMETERS, assignments))
+        mesh, period = sim.model.mesh, sim.model.spin_period
+        res = sim.run(duration=0.1 * period if args.quick else duration)
+        st = web_stability(res, sim.network.masses, mesh.hub, areas=mesh.thread_area)
+        rows.append(
+            f"| {name} | {st.com_offset_in_plane.max():.3g} | "
+            f"{abs(st.com_offset_normal).max():.3g} | {st.slack_fraction.max():.1%} | "
+            f"{st.spin_rate[0]:.4f} -> {st.spin_rate[-1]:.4f} | {st.peak_tension.max():.3g} | "
+            f"{'stable' if st.stable else 'unstable'} |"
+        )
+        curves.append((res.time / period, st.com_offset_in_plane, f"{name}: CoM offset in plane"))
+        print(
+            f"{name}: {res.metadata['steps']} steps in {res.metadata['wall_time_s']:.1f} s; "
+            f"{st.reason}"
+        )
+        res.save(args.out / f"web_robots_{name}.npz")
+    path = compare_plot(
+        args.out / "web_robots.png",
+        "Robots on a spinning web: web centre of mass off the hub",
+        curves,
+        "time [spin periods]",
+        "offset [m]",
     )
-    res.save(args.out / f"web_robots_{name}.npz")
-path = compare_plot(
-    args.out / "web_robots.png",
-    "Robots on a spinning web: web centre of mass off the hub",
-    curves,
-    "time [spin periods]",
-    "offset [m]",
-)
-table = [
-    "| case | max in-plane CoM offset [m] | max normal offset [m] | max slack | spin rate "
-    "[rad/s] | peak tension [N] | verdict |",
-    "|---|---|---|---|---|---|---|",
-    *rows,
-]
-(args.out / "web_robots.md").write_text("\n".join(table) + "\n")
-print("\n".join(table))
-print(f"wrote {path}")
+    table = [
+        "| case | max in-plane CoM offset [m] | max normal offset [m] | max slack | spin rate "
+        "[rad/s] | peak tension [N] | verdict |",
+        "|---|---|---|---|---|---|---|",
+        *rows,
+    ]
+    (args.out / "web_robots.md").write_text("\n".join(table) + "\n")
+    print("\n".join(table))
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()

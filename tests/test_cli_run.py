@@ -16,7 +16,7 @@ from PIL import Image
 import webmbs as wm
 from webmbs.cli import main
 from webmbs.figures import model_family, write_standard_figures
-from webmbs.modelscript import parse_value, resolve_parameters
+from webmbs.modelscript import ModelScript, parse_value, resolve_parameters
 from webmbs.results import Results, read_header
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
@@ -215,4 +215,46 @@ def test_web_run_gets_the_web_figure_set(tmp_path):
         "flatness_slack.png",
         "spin_rate.png",
         "tension_stress.png",
+    }
+
+
+# every script that follows the convention: (name, --t-end [s], --param values); a few
+# seconds of model time each, so the whole set runs in seconds (the build dominates)
+CONVERTED_SCRIPTS = [
+    ("dumbbell_libration", 60.0, ()),
+    ("square_web_spin", 1.0, ()),
+    ("mmet_spinup", 10.0, ()),
+    ("hanging_tether", 60.0, ()),
+    ("spinning_tether", 60.0, ()),
+    ("mmet_inclined", 20.0, ("case=solar_spin_up",)),
+    ("mmet_release", 160.0, ()),  # the payload is released at 156 s
+    ("deploy_brake", 5.0, ()),
+    ("recover_profile", 60.0, ("profile=exponential",)),
+    ("deploy_elliptic", 60.0, ()),
+    ("web_robots", 1.0, ("case=asymmetric",)),
+    ("triangular_web_furoshiki", 1.0, ()),
+]
+
+
+@pytest.mark.parametrize(
+    ("name", "t_end", "assignments"), CONVERTED_SCRIPTS, ids=[c[0] for c in CONVERTED_SCRIPTS]
+)
+def test_webmbs_run_takes_every_converted_script(name, t_end, assignments, tmp_path):
+    """``webmbs run models/NAME.py --t-end S`` runs each converted script to S and its
+    results file records every parameter of the script (defaults and the --param values)
+    in ``metadata["script"]``."""
+    path = MODELS / f"{name}.py"
+    argv = ["run", str(path), "--t-end", str(t_end), "--out", str(tmp_path)]
+    argv += [arg for item in assignments for arg in ("--param", item)]
+    assert main([*argv, "--no-exports", "--no-progress"]) == 0
+    res = Results.load(tmp_path / f"{name}.npz")
+    assert res.complete and res.time[-1] >= t_end
+    script = res.metadata["script"]
+    assert script["name"] == name and script["duration_s"] == t_end
+    assert script["overrides"] == list(assignments)
+    spec = ModelScript.load(path).parameters
+    expected = dict(resolve_parameters(spec, assignments))
+    assert {key: entry["value"] for key, entry in script["parameters"].items()} == expected
+    assert {key: entry["unit"] for key, entry in script["parameters"].items()} == {
+        key: unit for key, (_, unit, _) in spec.items()
     }
