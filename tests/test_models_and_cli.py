@@ -21,6 +21,12 @@ BENCH_KEYS = {
     "steps",
     "real_time_factor",
     "ratio_vs_scipy_analytic",
+    "nodes",
+    "memory_rss_mb",
+    "rk44_us_per_step",
+    "floor_us_per_step",
+    "step_ratio_vs_floor",
+    "ratio_vs_floor",
 }
 
 
@@ -77,3 +83,5 @@ def test_bench_json_contract(tmp_path):
     rows = json.loads(path.read_text())
     assert len(rows) == 1 and set(rows[0]) >= BENCH_KEYS
     assert rows[0]["steps"] > 0 and rows[0]["wall_s"] > 0
+    # a dumbbell is point masses: the compiled floor applies and costs less per step
+    assert rows[0]["nodes"] == 2 and rows[0]["step_ratio_vs_floor"] > 1

@@ -31,9 +31,9 @@ def validation_table(rows: list[dict]) -> str:
 
 def bench_table(rows: list[dict]) -> str:
     lines = [
-        "| case | method, h | wall [s] | per orbit (web: per spin) [s] | steps | "
-        "real-time factor | x scipy | target |",
-        "|---|---|---|---|---|---|---|---|",
+        "| case | nodes | method, h | wall [s] | per orbit (web: per spin) [s] | steps | "
+        "real-time factor | x scipy | RK44 vs floor [us/step] | target |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         target = (
@@ -43,10 +43,17 @@ def bench_table(rows: list[dict]) -> str:
         )
         per_spin = r.get("wall_per_spin_s")
         per = f"{r['wall_per_orbit_s']:.4f}" if per_spin is None else f"{per_spin:.1f} per spin"
+        ratio = r.get("step_ratio_vs_floor")
+        floor = (
+            "n/a"
+            if ratio is None
+            else f"{r['rk44_us_per_step']:.0f} / {r['floor_us_per_step']:.1f} = {ratio:.1f}x"
+        )
         lines.append(
-            f"| `{r['name']}` | {r['method']}, {r['step_s']:.3g} s | {r['wall_s']:.3f} | "
-            f"{per} | {r['steps']} | {r['real_time_factor']:.3g} | "
-            f"{r['ratio_vs_scipy_analytic']:.2f} | {target} |"
+            f"| `{r['name']}` | {r.get('nodes', r['n_nodes'])} | {r['method']}, "
+            f"{r['step_s']:.3g} s | {r['wall_s']:.3f} | {per} | {r['steps']} | "
+            f"{r['real_time_factor']:.3g} | {r['ratio_vs_scipy_analytic']:.2f} | {floor} | "
+            f"{target} |"
         )
     return "\n".join(lines)
 

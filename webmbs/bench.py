@@ -7,7 +7,13 @@ Lagrangian of the same dumbbell over the same simulated time):
     name, wall_s, sim_time_s, steps, real_time_factor, ratio_vs_scipy_analytic, ...
 
 ``webmbs bench --json PATH`` writes the list; the keys are a contract (add cases, never
-drop one).
+drop one). Every row also holds ``nodes``, ``memory_rss_mb`` (the process's resident
+memory after the run) and ``memory_case_mb`` (its growth over the case), and the step
+comparison with the compiled floor (:mod:`webmbs.floor`): ``rk44_us_per_step`` (webmbs,
+RK44 with the symbolic law) and ``floor_us_per_step`` at the same step over 1000 steps,
+and their ratio ``step_ratio_vs_floor`` (None where the floor does not apply: rigid
+bodies, motors, reels, robots; ``floor_note`` says why). ``ratio_vs_floor`` (equal
+accuracy) is None: not yet measured.
 """
 
 from __future__ import annotations
@@ -25,6 +31,7 @@ import numpy as np
 import webmbs as wm
 from webmbs import analytic, engine
 from webmbs.results import atomic_write
+from webmbs.solver import AXIAL_STEP_FACTOR
 from webmbs.units import deg, km
 
 BASELINE = "scipy_analytic"
@@ -279,6 +286,42 @@ def _scipy_baseline(sim_time: float) -> float:
     return time.perf_counter() - t0
 
 
+FLOOR_STEPS = 1000  # RK44 steps of webmbs and of the compiled floor in the step comparison
+
+
+def _floor_comparison(sim: wm.Simulation) -> dict[str, Any]:
+    """Cost per step of webmbs's RK44 (symbolic law) and of the compiled floor
+    (:mod:`webmbs.floor`), same step and model; Nones where the floor does not apply
+    (rigid bodies, motors, reels, robots) or numba is missing, with the reason."""
+    from webmbs.floor import FloorModel, floor_cost_per_step
+
+    none = {"rk44_us_per_step": None, "floor_us_per_step": None, "step_ratio_vs_floor": None}
+    try:
+        floor = FloorModel.from_simulation(sim)
+    except wm.InputError as exc:
+        return {**none, "floor_note": str(exc)}
+    if sim.solver.method == "RK44":
+        step = sim.solver.step
+    else:  # the axial step of the default explicit solver
+        step = AXIAL_STEP_FACTOR / sim.network.highest_axial_frequency()
+    try:
+        floor_us = floor_cost_per_step(floor, step, FLOOR_STEPS)
+    except ImportError as exc:
+        return {**none, "floor_note": f"numba is not installed ({exc})"}
+    settings = wm.SolverSettings(
+        method="RK44", step=step, output_interval=FLOOR_STEPS * step, thread_law="symbolic"
+    )
+    built = engine.build(sim.network, sim.frame, thread_law="symbolic")
+    traj = engine.integrate(built, settings, FLOOR_STEPS * step)
+    rk44_us = 1e6 * traj.wall_time / max(traj.steps, 1)
+    return {
+        "rk44_us_per_step": rk44_us,
+        "floor_us_per_step": floor_us,
+        "step_ratio_vs_floor": rk44_us / floor_us,
+        "floor_note": f"RK44 at h = {step:.3g} s, {FLOOR_STEPS} steps, symbolic law",
+    }
+
+
 def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     """Best of ``repeat`` runs of one case, with the scipy baseline of the same duration."""
     model = case.build()
@@ -292,6 +335,7 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
         sim = wm.Simulation(model, frame=case.frame, solver=solver)
         duration = case.spins * spin_period
     repeat = repeat if case.repeat is None else min(repeat, case.repeat)
+    rss_before = _rss_mb()
     best = None
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -326,7 +370,12 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
         f"ratio_vs_{BASELINE}": traj.wall_time / baseline,
         f"{BASELINE}_wall_s": baseline,
         "n_nodes": sim.network.n_nodes,
+        "nodes": sim.network.n_nodes,
         "n_segments": sim.network.n_segments,
+        # the process's resident memory after the run (the last Exudyn system is still
+        # held), and how much it grew over this case's builds and runs
+        "memory_rss_mb": _rss_mb(),
+        "memory_case_mb": _rss_mb() - rss_before,
         "target_wall_s": case.target_wall_s,
         "spin_period_s": spin_period,
         "wall_per_spin_s": None if spin_period is None else traj.wall_time * spin_period / sim_time,
@@ -334,7 +383,17 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     out["within_target"] = (
         None if case.target_wall_s is None else traj.wall_time <= case.target_wall_s
     )
+    out.update(_floor_comparison(sim))
+    # equal-accuracy wall time against the floor at its largest stable step: not measured yet
+    out["ratio_vs_floor"] = None
     return out
+
+
+def _rss_mb() -> float:
+    """Resident memory of this process [MB]."""
+    import psutil
+
+    return psutil.Process().memory_info().rss / 2**20
 
 
 def run_all(
