@@ -12,8 +12,9 @@ memory after the run) and ``memory_case_mb`` (its growth over the case), and the
 comparison with the compiled floor (:mod:`webmbs.floor`): ``rk44_us_per_step`` (webmbs,
 RK44 with the symbolic law) and ``floor_us_per_step`` at the same step over 1000 steps,
 and their ratio ``step_ratio_vs_floor`` (None where the floor does not apply: rigid
-bodies, motors, reels, robots; ``floor_note`` says why). ``ratio_vs_floor`` (equal
-accuracy) is None: not yet measured.
+bodies, motors, reels, robots; ``floor_note`` says why). Cases with an
+``accuracy_window`` also get ``ratio_vs_floor``: webmbs's wall per orbit over the floor's at
+its largest step that is as accurate (:func:`_equal_accuracy`); None elsewhere.
 """
 
 from __future__ import annotations
@@ -50,6 +51,8 @@ class BenchCase:
     slack: bool = False  # a web: WebSystem.solver(slack=True) instead of its taut default
     explicit: bool = False  # a web: WebSystem.solver(explicit=True) (RK44)
     repeat: int | None = None  # fewer repeats than the run's for the long cases
+    # compare with the floor at equal accuracy over this window (orbits, or spins for a web)
+    accuracy_window: float | None = None
 
 
 def dumbbell() -> wm.TetherSystem:
@@ -205,6 +208,7 @@ CASES = (
         stiff_tether,
         1.0,
         target_wall_s=5.0,
+        accuracy_window=0.05,
     ),
     BenchCase(
         "tether_100_segments_1_orbit_linear_springs",
@@ -246,6 +250,7 @@ CASES = (
         0.0,
         spins=1.0,
         repeat=1,
+        accuracy_window=0.25,
     ),
     BenchCase(
         "web_400_nodes_4_robots_0.02_spin",
@@ -322,6 +327,58 @@ def _floor_comparison(sim: wm.Simulation) -> dict[str, Any]:
     }
 
 
+FLOOR_STEP_FACTORS = (1.0, 1.5, 2.0, 2.4, 2.8, 3.2, 3.6, 4.0, 5.0, 6.0)  # h omega_max tried
+
+
+def _equal_accuracy(sim: wm.Simulation, window: float, wall_per_orbit: float) -> dict[str, Any]:
+    """``ratio_vs_floor``: webmbs's wall time per orbit with its default settings over the
+    floor's at the largest step whose error is no larger than webmbs's.
+
+    Both run ``window`` [s] (a whole number of webmbs steps) from the same state; the
+    error is the largest node position error at its end [m] against the floor at a
+    quarter of its RK4 stability step (2.8 / omega_max / 4: RK4's error falls as h^4, so
+    256 times below the floor's own at 2.8 / omega_max). The floor tries
+    ``FLOOR_STEP_FACTORS / omega_max`` and keeps the largest step that is stable and at
+    least as accurate as webmbs; its wall per orbit is its cost per step times the steps
+    of an orbit."""
+    from webmbs.floor import FloorModel, floor_cost_per_step, floor_integrate
+
+    solver = sim.solver
+    window = max(1, round(window / solver.step)) * solver.step
+    omega = sim.network.highest_axial_frequency()
+    floor = FloorModel.from_simulation(sim)
+
+    def floor_end(step: float) -> tuple[np.ndarray, float]:
+        n = int(np.ceil(window / step - 1e-9))
+        return floor_integrate(floor, window / n, n).positions[-1], window / n
+
+    once = dataclasses.replace(solver, output_interval=window)
+    built = engine.build(sim.network, sim.frame, thread_law=once.engine_thread_law)
+    mine = engine.integrate(built, once, window).positions[-1]
+    reference, _ = floor_end(2.8 / omega / 4.0)
+    error = float(np.abs(mine - reference).max())
+    best = None
+    for factor in FLOOR_STEP_FACTORS:
+        end, step = floor_end(factor / omega)
+        floor_error = float(np.abs(end - reference).max())
+        if np.isfinite(floor_error) and floor_error <= error:
+            best = (step, floor_error)
+    if best is None:
+        return {"ratio_vs_floor": None, "floor_note": "the floor never reached webmbs's error"}
+    step, floor_error = best
+    floor_per_orbit = 1e-6 * floor_cost_per_step(floor, step, FLOOR_STEPS) * (
+        sim.orbit_period / step
+    )
+    return {
+        "ratio_vs_floor": wall_per_orbit / floor_per_orbit,
+        "floor_step_s": step,
+        "floor_wall_per_orbit_s": floor_per_orbit,
+        "accuracy_window_s": window,
+        "webmbs_error_m": error,
+        "floor_error_m": floor_error,
+    }
+
+
 def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     """Best of ``repeat`` runs of one case, with the scipy baseline of the same duration."""
     model = case.build()
@@ -384,8 +441,10 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
         None if case.target_wall_s is None else traj.wall_time <= case.target_wall_s
     )
     out.update(_floor_comparison(sim))
-    # equal-accuracy wall time against the floor at its largest stable step: not measured yet
-    out["ratio_vs_floor"] = None
+    out["ratio_vs_floor"] = None  # measured for the cases with an accuracy window
+    if case.accuracy_window is not None and out["step_ratio_vs_floor"] is not None:
+        period = sim.orbit_period if spin_period is None else spin_period
+        out.update(_equal_accuracy(sim, case.accuracy_window * period, out["wall_per_orbit_s"]))
     return out
 
 
