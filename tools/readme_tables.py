@@ -32,7 +32,7 @@ def validation_table(rows: list[dict]) -> str:
 def bench_table(rows: list[dict]) -> str:
     lines = [
         "| case | nodes | method, h | wall [s] | per orbit (web: per spin) [s] | steps | "
-        "real-time factor | x scipy | RK44 vs floor [us/step] | target |",
+        "real-time factor | x scipy | RK44 vs floor [us/step]; wall vs floor | target |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
@@ -49,6 +49,8 @@ def bench_table(rows: list[dict]) -> str:
             if ratio is None
             else f"{r['rk44_us_per_step']:.0f} / {r['floor_us_per_step']:.1f} = {ratio:.1f}x"
         )
+        if r.get("ratio_vs_floor") is not None:
+            floor += f"; equal accuracy: {r['ratio_vs_floor']:.2f}x"
         lines.append(
             f"| `{r['name']}` | {r.get('nodes', r['n_nodes'])} | {r['method']}, "
             f"{r['step_s']:.3g} s | {r['wall_s']:.3f} | {per} | {r['steps']} | "

@@ -8,7 +8,9 @@ Everything runs in Exudyn's C++ core; nothing here is called per node in the tim
   neither pushes nor is pushed by its damper). Symbolic functions are compiled expression
   trees evaluated in C++ inside every stage and Newton iteration, so slack switching is
   exact within the step (measured: 1.45x the cost of a linear spring, against 2.4x for a
-  Python function; see the README);
+  Python function; see the README). With ``thread_law="active_set"`` (generalised-alpha)
+  a segment between two point masses is instead a linear spring switched on and off by
+  :class:`webmbs.engine.slack.ActiveSetThreads`;
 * inertial frame: an ``ObjectConnectorGravity`` from a ground point at the Earth's centre
   to every node (exact inverse-square gravity);
 * orbital frame: the same gravity connectors to a ground point at (-R0, 0, 0), plus one
