@@ -48,6 +48,7 @@ class BenchCase:
     tension_only: bool = True
     target_wall_s: float | None = None  # issue 2 targets: dumbbell 0.05 s/orbit, tether 5 s
     spins: float | None = None  # a web's run in its spin periods (instead of ``orbits``)
+    steps: int | None = None  # a web's run as a fixed number of steps (the scaling cases)
     slack: bool = False  # a web: WebSystem.solver(slack=True) instead of its taut default
     explicit: bool = False  # a web: WebSystem.solver(explicit=True) (RK44)
     repeat: int | None = None  # fewer repeats than the run's for the long cases
@@ -186,6 +187,31 @@ def _robot_case(n: int, explicit: bool) -> BenchCase:
     )
 
 
+def _scaling_case(divisions: int, explicit: bool) -> BenchCase:
+    """The reference web with ``divisions`` cells a side ((d + 1)^2 + 1 nodes: 101, 1025,
+    10 001), spinning taut, for a fixed number of steps: the scaling of the cost per step."""
+    nodes = (divisions + 1) ** 2 + 1
+    steps, how = (
+        (200, "RK44 at the threads' axial step")
+        if explicit
+        else (
+            10,
+            "generalised-alpha at 400 steps per spin",
+        )
+    )
+    label = "rk44" if explicit else "implicit"
+    return BenchCase(
+        f"web_{nodes}_nodes_{steps}_steps_{label}",
+        f"{divisions} x {divisions} reference web ({nodes} nodes) spinning taut, {how}, "
+        f"{steps} steps: the scaling of the cost per step with the number of nodes",
+        lambda d=divisions: _web(d, 0),
+        0.0,
+        steps=steps,
+        explicit=explicit,
+        repeat=1,
+    )
+
+
 CASES = (
     BenchCase(
         "dumbbell_10_orbits",
@@ -276,6 +302,7 @@ CASES = (
     ),
     *(_robot_case(n, explicit=True) for n in (0, 1, 4, 16)),
     *(_robot_case(n, explicit=False) for n in (0, 1, 4, 16)),
+    *(_scaling_case(d, explicit) for explicit in (False, True) for d in (9, 31, 99)),
 )
 
 
@@ -292,6 +319,7 @@ def _scipy_baseline(sim_time: float) -> float:
 
 
 FLOOR_STEPS = 1000  # RK44 steps of webmbs and of the compiled floor in the step comparison
+FLOOR_NODE_STEPS = 400_000  # ... at most this many node-steps (50 steps at 10 000 nodes)
 
 
 def _floor_comparison(sim: wm.Simulation) -> dict[str, Any]:
@@ -309,21 +337,22 @@ def _floor_comparison(sim: wm.Simulation) -> dict[str, Any]:
         step = sim.solver.step
     else:  # the axial step of the default explicit solver
         step = AXIAL_STEP_FACTOR / sim.network.highest_axial_frequency()
+    n_steps = max(50, min(FLOOR_STEPS, FLOOR_NODE_STEPS // sim.network.n_nodes))
     try:
-        floor_us = floor_cost_per_step(floor, step, FLOOR_STEPS)
+        floor_us = floor_cost_per_step(floor, step, n_steps)
     except ImportError as exc:
         return {**none, "floor_note": f"numba is not installed ({exc})"}
     settings = wm.SolverSettings(
-        method="RK44", step=step, output_interval=FLOOR_STEPS * step, thread_law="symbolic"
+        method="RK44", step=step, output_interval=n_steps * step, thread_law="symbolic"
     )
     built = engine.build(sim.network, sim.frame, thread_law="symbolic")
-    traj = engine.integrate(built, settings, FLOOR_STEPS * step)
+    traj = engine.integrate(built, settings, n_steps * step)
     rk44_us = 1e6 * traj.wall_time / max(traj.steps, 1)
     return {
         "rk44_us_per_step": rk44_us,
         "floor_us_per_step": floor_us,
         "step_ratio_vs_floor": rk44_us / floor_us,
-        "floor_note": f"RK44 at h = {step:.3g} s, {FLOOR_STEPS} steps, symbolic law",
+        "floor_note": f"RK44 at h = {step:.3g} s, {n_steps} steps, symbolic law",
     }
 
 
@@ -366,8 +395,8 @@ def _equal_accuracy(sim: wm.Simulation, window: float, wall_per_orbit: float) ->
     if best is None:
         return {"ratio_vs_floor": None, "floor_note": "the floor never reached webmbs's error"}
     step, floor_error = best
-    floor_per_orbit = 1e-6 * floor_cost_per_step(floor, step, FLOOR_STEPS) * (
-        sim.orbit_period / step
+    floor_per_orbit = (
+        1e-6 * floor_cost_per_step(floor, step, FLOOR_STEPS) * (sim.orbit_period / step)
     )
     return {
         "ratio_vs_floor": wall_per_orbit / floor_per_orbit,
@@ -382,15 +411,17 @@ def _equal_accuracy(sim: wm.Simulation, window: float, wall_per_orbit: float) ->
 def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     """Best of ``repeat`` runs of one case, with the scipy baseline of the same duration."""
     model = case.build()
-    if case.spins is None:  # a tether: the package's default solver, a time in orbits
+    if case.spins is None and case.steps is None:  # a tether: default solver, orbits
         spin_period = None
         sim = wm.Simulation(model, frame=case.frame)
         duration = case.orbits * sim.orbit_period
     else:  # a web: its own solver, a time in spin periods
         spin_period = model.spin_period
         solver = model.solver(case.frame, slack=case.slack, explicit=case.explicit)
+        if case.steps is not None:  # one sample at the end of a fixed number of steps
+            solver = dataclasses.replace(solver, output_interval=case.steps * solver.step)
         sim = wm.Simulation(model, frame=case.frame, solver=solver)
-        duration = case.spins * spin_period
+        duration = case.spins * spin_period if case.steps is None else case.steps * solver.step
     repeat = repeat if case.repeat is None else min(repeat, case.repeat)
     rss_before = _rss_mb()
     best = None
