@@ -17,38 +17,21 @@ from webmbs.modelscript import resolve_parameters
 from webmbs.plotting import compare_plot
 from webmbs.results import atomic_write
 from webmbs.scripting import script_args
-from webmbs.units import km
-from webmbs.web import WebSystem, square_web, to_trimesh
+from webmbs.web import to_trimesh
+from webmbs.web.reference import REFERENCE_PARAMETERS, square_web_system
 from webmbs.web.stability import web_stability
 
 # name: (default, unit, description), SI
 PARAMETERS = {
-    "altitude": (500 * km, "m", "altitude of the circular orbit"),
-    "side": (20.0, "m", "side of the square web"),
+    **REFERENCE_PARAMETERS,
     "divisions": (8, "-", "cells along each side"),
-    "material": ("dyneema", "-", "thread material (webmbs.materials)"),
-    "thread_diameter": (0.5e-3, "m", "thread diameter"),
-    "spin_rate": (0.5, "rad/s", "spin rate relative to the orbital frame, about the normal"),
-    "corner_masses": (2.0, "kg", "mass of each corner satellite"),
-    "hub_mass": (10.0, "kg", "hub mass"),
-    "damping_ratio": (0.05, "-", "axial damping ratio of the threads"),
     "spins": (3.0, "-", "default run length in spin periods"),
 }
 
 
 def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     """The spinning web in the orbital frame, and its run length [s]."""
-    mesh = square_web(
-        p["side"], p["divisions"], material=p["material"], thread_diameter=p["thread_diameter"]
-    )
-    system = WebSystem(
-        wm.Orbit.circular(altitude=p["altitude"]),
-        mesh,
-        spin_rate=p["spin_rate"],
-        corner_masses=p["corner_masses"],
-        hub_mass=p["hub_mass"],
-        damping_ratio=p["damping_ratio"],
-    )
+    system = square_web_system(p)
     # generalised-alpha at 400 steps per spin in the orbital frame (WebSystem.solver)
     sim = wm.Simulation(system, frame="orbital", solver=system.solver("orbital"))
     return sim, p["spins"] * system.spin_period

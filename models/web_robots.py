@@ -21,22 +21,15 @@ from webmbs.model.robots import Robot, with_robots
 from webmbs.modelscript import resolve_parameters
 from webmbs.plotting import compare_plot
 from webmbs.scripting import script_args
-from webmbs.units import km
-from webmbs.web import WebSystem, graph_route, square_web
+from webmbs.web import graph_route
+from webmbs.web.reference import REFERENCE_PARAMETERS, square_web_system
 from webmbs.web.stability import web_stability
 
 # name: (default, unit, description), SI
 PARAMETERS = {
+    **REFERENCE_PARAMETERS,
     "case": ("symmetric", "-", "symmetric (one robot per corner) or asymmetric (all to one)"),
-    "altitude": (500 * km, "m", "altitude of the circular orbit"),
-    "side": (20.0, "m", "side of the square web"),
     "divisions": (10, "-", "cells along each side"),
-    "material": ("dyneema", "-", "thread material (webmbs.materials)"),
-    "thread_diameter": (0.5e-3, "m", "thread diameter"),
-    "spin_rate": (0.5, "rad/s", "spin rate relative to the orbital frame, about the normal"),
-    "corner_masses": (2.0, "kg", "mass of each corner satellite"),
-    "hub_mass": (10.0, "kg", "hub mass"),
-    "damping_ratio": (0.05, "-", "axial damping ratio of the threads"),
     "robot_mass": (0.5, "kg", "mass of each of the four robots"),
     "robot_speed": (0.1, "m/s", "crawl speed"),
     "robot_acceleration": (0.02, "m/s^2", "speed ramp at start and stop"),
@@ -50,17 +43,8 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     """One case's web with its robots in the orbital frame, and its run length [s]."""
     if p["case"] not in CASES:
         raise wm.InputError(f"parameter 'case' must be one of {list(CASES)} (got {p['case']!r})")
-    mesh = square_web(
-        p["side"], p["divisions"], material=p["material"], thread_diameter=p["thread_diameter"]
-    )
-    web = WebSystem(
-        wm.Orbit.circular(altitude=p["altitude"]),
-        mesh,
-        spin_rate=p["spin_rate"],
-        corner_masses=p["corner_masses"],
-        hub_mass=p["hub_mass"],
-        damping_ratio=p["damping_ratio"],
-    )
+    web = square_web_system(p)
+    mesh = web.mesh
     routes = [graph_route(mesh, mesh.hub, corner) for corner in mesh.corners]
     if p["case"] == "symmetric":
         paths, starts = routes, [0.0] * 4

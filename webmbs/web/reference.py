@@ -7,6 +7,7 @@ ratio 0.05, pretensioned at its centrifugal equilibrium.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import webmbs as wm
@@ -19,6 +20,36 @@ from webmbs.web.system import WebSystem
 def reference_mesh(divisions: int) -> WebMesh:
     """The reference web's mesh: 20 m square, 0.5 mm Dyneema, ``divisions`` per edge."""
     return square_web(20.0, divisions, material="dyneema", thread_diameter=0.5e-3)
+
+
+# The reference web's knobs for model scripts (webmbs.modelscript): name: (default, unit,
+# description), SI; a script adds its own ("divisions", "spins", robots ...).
+REFERENCE_PARAMETERS = {
+    "altitude": (500 * km, "m", "altitude of the circular orbit"),
+    "side": (20.0, "m", "side of the square web"),
+    "material": ("dyneema", "-", "thread material (webmbs.materials)"),
+    "thread_diameter": (0.5e-3, "m", "thread diameter"),
+    "spin_rate": (0.5, "rad/s", "spin rate relative to the orbital frame, about the normal"),
+    "corner_masses": (2.0, "kg", "mass of each corner satellite"),
+    "hub_mass": (10.0, "kg", "hub mass"),
+    "damping_ratio": (0.05, "-", "axial damping ratio of the threads"),
+}
+
+
+def square_web_system(p: Mapping[str, Any]) -> WebSystem:
+    """The square web of a model script's parameters ``p``: :data:`REFERENCE_PARAMETERS`
+    plus ``divisions`` (cells along each side)."""
+    mesh = square_web(
+        p["side"], p["divisions"], material=p["material"], thread_diameter=p["thread_diameter"]
+    )
+    return WebSystem(
+        wm.Orbit.circular(altitude=p["altitude"]),
+        mesh,
+        spin_rate=p["spin_rate"],
+        corner_masses=p["corner_masses"],
+        hub_mass=p["hub_mass"],
+        damping_ratio=p["damping_ratio"],
+    )
 
 
 def reference_web(divisions: int, mesh: WebMesh | None = None, **changes: Any) -> WebSystem:
@@ -38,4 +69,4 @@ def reference_web(divisions: int, mesh: WebMesh | None = None, **changes: Any) -
     )
 
 
-__all__ = ["reference_mesh", "reference_web"]
+__all__ = ["REFERENCE_PARAMETERS", "reference_mesh", "reference_web", "square_web_system"]
