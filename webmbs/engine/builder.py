@@ -217,15 +217,22 @@ def _frame_torque(node: int, inertia: np.ndarray, rate: float):
     (body axes, principal inertia ``inertia`` [kg m^2]). It is zero for a body spinning
     about the frame's axis; one Python call per stage, per body (not per node)."""
     out = exu.OutputVariableType
-    axis = np.array([0.0, 0.0, rate])
+    i1, i2, i3 = (float(x) for x in inertia)
 
     def torque(mbs: Any, t: float, load: Any) -> list[float]:
-        w_r = np.asarray(mbs.GetNodeOutput(node, out.Coordinates_t))[3:6]
-        rot = np.reshape(mbs.GetNodeOutput(node, out.RotationMatrix), (3, 3))
-        frame_w = rot.T @ axis
-        w = w_r + frame_w
-        tau = -np.cross(w, inertia * w) + np.cross(w_r, inertia * w_r)
-        return (tau + inertia * np.cross(w_r, frame_w)).tolist()
+        # plain float arithmetic: the function runs ~20 times per implicit step (Newton
+        # and its numerical Jacobian), and numpy's cross on 3-vectors cost ~50 us a call,
+        # two thirds of a 24-node web's step (measured)
+        r0, r1, r2 = mbs.GetNodeOutput(node, out.Coordinates_t)[3:6]
+        rot = mbs.GetNodeOutput(node, out.RotationMatrix)  # row-major 3 x 3
+        f0, f1, f2 = rate * rot[6], rate * rot[7], rate * rot[8]  # rot.T @ (0, 0, rate)
+        w0, w1, w2 = r0 + f0, r1 + f1, r2 + f2
+        # -w x I w + w_r x I w_r + I (w_r x W); (a x I a)_k = (I_l - I_j) a_j a_l cyclic
+        return [
+            -(i3 - i2) * w1 * w2 + (i3 - i2) * r1 * r2 + i1 * (r1 * f2 - r2 * f1),
+            -(i1 - i3) * w2 * w0 + (i1 - i3) * r2 * r0 + i2 * (r2 * f0 - r0 * f2),
+            -(i2 - i1) * w0 * w1 + (i2 - i1) * r0 * r1 + i3 * (r0 * f1 - r1 * f0),
+        ]
 
     return torque
 
