@@ -233,6 +233,7 @@ CONVERTED_SCRIPTS = [
     ("deploy_elliptic", 60.0, ()),
     ("web_robots", 1.0, ("case=asymmetric",)),
     ("triangular_web_furoshiki", 1.0, ()),
+    ("web_spin_up", 1.0, ("torque=4",)),
 ]
 
 

@@ -115,3 +115,79 @@ def test_motor_spins_the_web_up_and_conserves_angular_momentum():
 def test_hub_input_errors_name_the_argument(kwargs, message):
     with pytest.raises(wm.InputError, match=message):
         _web(wm.Orbit.circular(altitude=500 * km), **kwargs)
+
+
+def _boom_spin_up(boom_length):
+    """The validation's web (validation/web_spin_up.py) spun hard from rest: 16 N m for
+    10 s, generalised-alpha with the active set, 20 s."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parents[1] / "validation"))
+    from web_spin_up import STATOR, boom_web
+
+    web = boom_web(16.0, 10.0, boom_length=boom_length)
+    solver = web.solver("orbital", slack=True, spin_rate=0.6, steps_per_spin=500)
+    sim = wm.Simulation(web, frame="orbital", solver=solver)
+    return sim, sim.run(duration=20.0), STATOR
+
+
+def test_booms_spin_a_web_up_from_rest_and_a_rim_does_not():
+    """From rest the motor spins the net up through booms: it stays at its size and turns
+    at impulse / inertia; tied to the 0.5 m rim instead, the same net is pulled onto the hub
+    (README: the tension that turns a corner pulls it inward R / r times harder)."""
+    sim, res, stator = _boom_spin_up(6.5)
+    net = sim.network
+    rel = res["position"].values - res["com_position"].values[:, None, :]
+    radius = np.linalg.norm(rel[..., :2], axis=2)
+    corners = [net.node_names.index(f"corner {k}") for k in range(4)]
+    # the corners hang on 0.57 m ties from the 6.5 m boom tips: never inside 5.9 m
+    assert radius[:, corners].min() > 5.9
+    impulse = stator * abs(res["stator_rate"].values[-1, 0])
+    assert impulse == pytest.approx(160.0, rel=5e-3)  # 16 N m x 10 s, held per 0.01 s
+    offsets = net.positions - net.masses @ net.positions / net.masses.sum()
+    inertia = net.masses @ (offsets[:, :2] ** 2).sum(axis=1) + sim.network.bodies[0].inertia[2]
+    late = res.time >= 15.0
+    angle = np.unwrap(np.arctan2(rel[:, corners, 1], rel[:, corners, 0]), axis=0)
+    i0 = int(np.argmax(late))
+    rate = (angle[-1] - angle[i0]).mean() / (res.time[-1] - res.time[i0])
+    # 5 s after a hard stop the net still sloshes against the hub (+-5 % in rate);
+    # the validation case coasts 30 s and meets 2e-3
+    assert rate == pytest.approx(impulse / inertia, rel=5e-2)
+
+    _, rim, _ = _boom_spin_up(0.0)
+    rim_rel = rim["position"].values - rim["com_position"].values[:, None, :]
+    # measured: a node passes within 0.13 m of the centre, corners end 1-2.3 m in
+    assert np.linalg.norm(rim_rel[..., :2], axis=2).min() < 1.0
+
+
+def test_boom_input_errors_name_the_argument():
+    mesh = square_web(10.0, 4, material="dyneema", thread_diameter=1e-3, corner_tethers=True)
+    orbit = wm.Orbit.circular(altitude=500 * km)
+    base = {"spin_rate": 0.0, "corner_masses": 1.0, "hub": HUB, "hub_radius": 0.5}
+    for kwargs, message in [
+        ({"boom_length": 6.5, "hub": None, "hub_radius": 0.0, "hub_mass": 5.0}, "needs a rigid"),
+        ({"boom_length": 0.3}, "'boom_length' must be longer than 'hub_radius'"),
+        ({"boom_length": 7.5}, "'boom_length' must be shorter than every tie"),
+        ({"boom_length": -1.0}, "'boom_length' must be >= 0"),
+    ]:
+        with pytest.raises(wm.InputError, match=message):
+            WebSystem(orbit, mesh, **{**base, **kwargs})
+    plain = square_web(10.0, 4, material="dyneema", thread_diameter=1e-3)
+    with pytest.raises(wm.InputError, match="needs threads from the hub node to the corners"):
+        WebSystem(orbit, plain, **{**base, "boom_length": 6.5})
+    web = WebSystem(orbit, mesh, **{**base, "boom_length": 6.5, "pretension": False})
+    with pytest.raises(wm.InputError, match="give 'spin_rate', the rate"):
+        web.solver("orbital")
+    net = web.network()
+    tips = np.linalg.norm(net.attachments, axis=1)
+    assert sorted(np.round(tips, 12)) == [0.5] * 4 + [6.5] * 4  # 4 grid threads, 4 ties
+
+
+def test_disc_with_booms_inertia():
+    hub = RigidBody.disc_with_booms(20.0, 0.5, 1.0, 6.0, n_booms=4)
+    assert hub.mass == 24.0
+    assert hub.inertia[2] == pytest.approx(0.5 * 20 * 0.25 + 4 * 36 / 3)
+    assert hub.inertia[0] == pytest.approx(hub.inertia[2] / 2)  # a flat body: Ixx + Iyy = Izz
+    with pytest.raises(wm.InputError, match="'n_booms' must be"):
+        RigidBody.disc_with_booms(20.0, 0.5, 1.0, 6.0, n_booms=2)

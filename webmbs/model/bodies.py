@@ -94,6 +94,30 @@ class RigidBody:
         ixx = mass * (3.0 * radius**2 + thickness**2) / 12.0
         return cls(mass=mass, inertia=(ixx, ixx, izz), attachments=attachments, name=name)
 
+    @classmethod
+    def disc_with_booms(
+        cls,
+        mass: float,
+        radius: float,
+        boom_mass: float,
+        boom_length: float,
+        n_booms: int = 4,
+        name: str = "hub",
+    ) -> RigidBody:
+        """A uniform disc (``mass`` [kg], ``radius`` [m], thin) carrying ``n_booms`` >= 3
+        uniform rods (``boom_mass`` [kg] each) from its centre out to ``boom_length`` [m],
+        evenly spaced in its plane: the hub of a web spun up by booms
+        (``WebSystem(boom_length=...)``). Each rod adds m L^2 / 3 about z and, the rods
+        being evenly spread, half that about every in-plane axis."""
+        mass = v.positive("mass", mass, "kg")
+        radius = v.positive("radius", radius, "m")
+        boom_mass = v.non_negative("boom_mass", boom_mass, "kg")
+        length = v.positive("boom_length", boom_length, "m")
+        n = v.integer_at_least("n_booms", n_booms, 3)
+        izz = 0.5 * mass * radius**2 + n * boom_mass * length**2 / 3.0
+        ixx = 0.25 * mass * radius**2 + 0.5 * n * boom_mass * length**2 / 3.0
+        return cls(mass=mass + n * boom_mass, inertia=(ixx, ixx, izz), name=name)
+
     def attachment(self, label: str) -> tuple[float, float, float]:
         """The body-axes position of attachment ``label`` [m]."""
         for name, point in self.attachments:

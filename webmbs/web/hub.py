@@ -8,13 +8,23 @@ thread's rest length is its mesh length minus ``r_h`` and its spring constant is
 ``E A / (L0 - r_h)``; the whole mesh length's mass is kept (the part inside the rim rides
 on the body, as the half of every hub thread lumped on the hub node does). Tangential
 forces at the rim are what turn a spinning hub's torque into the web's spin, so a motor
-(:class:`~webmbs.model.mmet.MotorDrive`, reacting on its counter-inertia) can spin the web
-up from rest.
+(:class:`~webmbs.model.mmet.MotorDrive`, reacting on its counter-inertia) can spin a
+turning web up; from rest it needs booms (below).
 
 The centrifugal equilibrium of a pretensioned start is solved with the hub held at the
 centre and each hub thread replaced by one from the centre with the same force-extension
 law (rest length ``L0``, spring constant ``E A / (L0 - r_h)``), which is exact for threads
 that leave the hub radially, as in the generated meshes.
+
+**Booms.** ``WebSystem(boom_length=r_b > r_h)`` adds rigid booms to the hub, one towards
+each corner: the threads from the hub node to a corner (``corner_tethers=True``, "ties")
+are anchored at the boom tips, ``r_b`` from the centre, instead of on the rim. The booms'
+mass and inertia belong to the hub's :class:`~webmbs.RigidBody`. A boom is what lets the
+motor spin a net up from rest: a thread from radius ``r`` gives a corner at ``R`` a moment
+arm of at most ``r``, so from a rim (``r = r_h << R``) the tension that turns the corner
+pulls it inward ~ R / r_h times harder and the net collapses onto the hub (README,
+"Space-webs"), while from a boom tip (``r_b`` close to ``R``) a short tie drags the corner
+round with it.
 
 Node indices: the network's nodes are the mesh's without the hub node (mesh node k is
 network node k for k < hub, k - 1 above it); :meth:`WebSystem.robot_nodes` translates
@@ -41,9 +51,46 @@ def hub_threads(mesh: WebMesh) -> np.ndarray:
     return np.nonzero((mesh.threads == mesh.hub).any(axis=1))[0]
 
 
-def check_hub_radius(mesh: WebMesh, hub_radius: float) -> None:
-    """Every hub thread must be longer than the hub's radius."""
-    rest = mesh.rest_lengths[hub_threads(mesh)]
+def corner_ties(mesh: WebMesh) -> np.ndarray:
+    """Indices of the threads from the hub node straight to a corner node (the "ties")."""
+    k = hub_threads(mesh)
+    other = np.where(mesh.threads[k, 0] == mesh.hub, mesh.threads[k, 1], mesh.threads[k, 0])
+    return k[np.isin(other, mesh.corners)]
+
+
+def anchor_radii(mesh: WebMesh, hub_radius: float, boom_length: float = 0.0) -> np.ndarray:
+    """Distance [m] from the hub's centre at which each hub thread (in
+    :func:`hub_threads` order) is anchored: the boom tip ``boom_length`` for a corner tie
+    when there are booms, the rim ``hub_radius`` otherwise."""
+    radii = np.full(len(hub_threads(mesh)), float(hub_radius))
+    if boom_length > 0.0:
+        radii[np.isin(hub_threads(mesh), corner_ties(mesh))] = boom_length
+    return radii
+
+
+def check_hub_radius(mesh: WebMesh, hub_radius: float, boom_length: float = 0.0) -> None:
+    """Every hub thread must be longer than the radius it is anchored at; booms need ties
+    and must reach past the rim."""
+    if boom_length > 0.0:
+        if not len(corner_ties(mesh)):
+            raise InputError(
+                "'boom_length' > 0 needs threads from the hub node to the corners for the "
+                "booms to hold (e.g. square_web(..., corner_tethers=True)); the mesh has none "
+                f"(got boom_length={boom_length!r} m)"
+            )
+        if boom_length <= hub_radius:
+            raise InputError(
+                f"'boom_length' must be longer than 'hub_radius' {hub_radius!r} m: the booms "
+                f"stand out of the rim (got {boom_length!r} m)"
+            )
+        ties = mesh.rest_lengths[corner_ties(mesh)]
+        if ties.min() <= boom_length:
+            raise InputError(
+                f"'boom_length' must be shorter than every tie from the hub to a corner, the "
+                f"shortest {float(ties.min())!r} m (got {boom_length!r} m)"
+            )
+    others = np.setdiff1d(hub_threads(mesh), corner_ties(mesh) if boom_length > 0.0 else [])
+    rest = mesh.rest_lengths[others]
     if len(rest) and rest.min() <= hub_radius:
         raise InputError(
             f"'hub_radius' must be shorter than every thread from the hub node, the shortest "
@@ -51,13 +98,13 @@ def check_hub_radius(mesh: WebMesh, hub_radius: float) -> None:
         )
 
 
-def equivalent_mesh(mesh: WebMesh, hub_radius: float) -> WebMesh:
-    """The mesh whose hub threads, from the centre, pull as the rim threads do (module
-    notes): modulus scaled by L0 / (L0 - r_h), everything else the same."""
+def equivalent_mesh(mesh: WebMesh, hub_radius: float, boom_length: float = 0.0) -> WebMesh:
+    """The mesh whose hub threads, from the centre, pull as the anchored threads do (module
+    notes): modulus scaled by L0 / (L0 - r), r the thread's anchor radius."""
     k = hub_threads(mesh)
     rest = mesh.rest_lengths[k]
     modulus = np.array(mesh.thread_modulus, dtype=float)
-    modulus[k] *= rest / (rest - hub_radius)
+    modulus[k] *= rest / (rest - anchor_radii(mesh, hub_radius, boom_length))
     return replace(mesh, thread_modulus=modulus)
 
 
@@ -73,7 +120,11 @@ def hub_network(
     ``masses``, ``positions``, ``velocities`` are the mesh nodes' (inertial, the hub's mass
     on the hub node), ``axes`` the web's axes in inertial components (columns).
     """
-    mesh, hub_node, r_h = system.mesh, system.mesh.hub, system.hub_radius
+    mesh, hub_node = system.mesh, system.mesh.hub
+    at_hub = hub_threads(mesh)
+    radius = dict(
+        zip(at_hub.tolist(), anchor_radii(mesh, system.hub_radius, system.boom_length), strict=True)
+    )
     n = mesh.n_nodes
     keep = np.array([i for i in range(n) if i != hub_node])
     new_index = np.full(n, -1)
@@ -87,13 +138,12 @@ def hub_network(
         for a, b in ((i, j), (j, i)):
             if a == hub_node:
                 direction = mesh.positions[b] - mesh.positions[a]
-                attachments.append(r_h * direction / np.linalg.norm(direction))
+                attachments.append(radius[s] * direction / np.linalg.norm(direction))
                 ends.append(n - 1 + len(attachments) - 1)
             else:
                 ends.append(new_index[a])
         anchors[s] = ends
-    at_hub = hub_threads(mesh)
-    rest[at_hub] -= r_h
+    rest[at_hub] -= anchor_radii(mesh, system.hub_radius, system.boom_length)
     stiffness = mesh.axial_stiffness / rest
     hub = system.hub
     body_mass = float(masses[hub_node])
@@ -156,4 +206,12 @@ def network_path(mesh: WebMesh, path: tuple[int, ...]) -> tuple[int, ...]:
     return tuple(int(k) - (k > mesh.hub) for k in path)
 
 
-__all__ = ["check_hub_radius", "equivalent_mesh", "hub_network", "hub_threads", "network_path"]
+__all__ = [
+    "anchor_radii",
+    "check_hub_radius",
+    "corner_ties",
+    "equivalent_mesh",
+    "hub_network",
+    "hub_threads",
+    "network_path",
+]

@@ -40,9 +40,10 @@ Choices made here:
   modelled), with ``hub_radius > 0`` it is a rigid body with the hub threads anchored on its
   rim (:mod:`webmbs.web.hub`), and ``motor`` (a :class:`~webmbs.model.mmet.MotorDrive`)
   drives it about the web's normal against its counter-inertia, spinning a turning,
-  pretensioned web up through its rim threads (measured from exact rest, ``spin_rate=0,
-  pretension=False``: the rim only pulls the slack net inward and the hub runs away from
-  it). Its body axes are the web's axes.
+  pretensioned web up through its rim threads. From exact rest (``spin_rate=0,
+  pretension=False``) the rim only pulls the slack net inward and the hub runs away from
+  it; ``boom_length`` gives the hub rigid booms that hold the corner ties near the corners,
+  and through them the motor spins the net up from rest. Its body axes are the web's axes.
 - **Threads.** Segment stiffness ``E A / L0`` and damping
   :func:`~webmbs.model.network.segment_damping` with the thread's end masses; the engine's
   springs carry tension only. A web has no tether chains, so the results hold no attitude
@@ -105,6 +106,9 @@ class WebSystem:
         hub_radius: radius of the rigid hub's rim, where the hub threads are anchored [m],
             >= 0; 0: the hub's mass sits on the hub node and its inertia is not modelled.
         motor: the hub's motor (needs a rigid hub with ``hub_radius > 0``), or None.
+        boom_length: length of the rigid hub's booms, from its centre to the tips where the
+            corner ties are anchored [m]; 0: no booms (the ties start on the rim). Needs a
+            rigid hub and hub-to-corner threads; ``hub_radius < boom_length <`` every tie.
         normal: the web's normal (its +z) in LVLH components [-]; default the orbit normal.
         damping_ratio: axial damping ratio of every thread, >= 0 [-].
         pretension: start at the centrifugal equilibrium (True) or the rest shape (False).
@@ -121,6 +125,7 @@ class WebSystem:
     pretension: bool = True
     hub_radius: float = 0.0
     motor: MotorDrive | None = None
+    boom_length: float = 0.0
 
     def __post_init__(self) -> None:
         for name, kind, phrase in [("orbit", Orbit, "an Orbit"), ("mesh", WebMesh, "a WebMesh")]:
@@ -165,13 +170,21 @@ class WebSystem:
                     f"[kg], not both (got hub_mass={self.hub_mass!r} with hub {self.hub.name!r})"
                 )
         object.__setattr__(self, "hub_radius", v.non_negative("hub_radius", self.hub_radius, "m"))
+        if self.hub_radius > 0.0 and self.hub is None:
+            raise InputError(
+                "'hub_radius' > 0 needs a rigid 'hub' (a RigidBody) to anchor the threads "
+                f"on (got hub=None, hub_radius={self.hub_radius!r} m)"
+            )
+        object.__setattr__(
+            self, "boom_length", v.non_negative("boom_length", self.boom_length, "m")
+        )
+        if self.boom_length > 0.0 and self.hub_radius == 0.0:
+            raise InputError(
+                "'boom_length' > 0 needs a rigid 'hub' with 'hub_radius' > 0 [m] to carry the "
+                f"booms (got hub_radius={self.hub_radius!r}, boom_length={self.boom_length!r})"
+            )
         if self.hub_radius > 0.0:
-            if self.hub is None:
-                raise InputError(
-                    "'hub_radius' > 0 needs a rigid 'hub' (a RigidBody) to anchor the threads "
-                    f"on (got hub=None, hub_radius={self.hub_radius!r} m)"
-                )
-            check_hub_radius(mesh, self.hub_radius)
+            check_hub_radius(mesh, self.hub_radius, self.boom_length)
         if self.motor is not None:
             if not isinstance(self.motor, MotorDrive):
                 raise InputError(
@@ -251,7 +264,11 @@ class WebSystem:
                 f"spin_rate={self.spin_rate!r} rad/s, cancelling the orbital rate along the "
                 "normal)"
             )
-        mesh = equivalent_mesh(self.mesh, self.hub_radius) if self.rigid_hub else self.mesh
+        mesh = (
+            equivalent_mesh(self.mesh, self.hub_radius, self.boom_length)
+            if self.rigid_hub
+            else self.mesh
+        )
         return centrifugal_equilibrium(mesh, omega, node_masses=self.added_masses())
 
     def start_positions(self) -> np.ndarray:
@@ -275,6 +292,7 @@ class WebSystem:
         explicit: bool = False,
         step_factor: float = 3.0,
         samples_per_spin: int = 100,
+        spin_rate: float | None = None,
     ) -> SolverSettings:
         """Integrator settings that suit a spinning web, ``samples_per_spin`` samples per spin.
 
@@ -305,19 +323,30 @@ class WebSystem:
           h omega_max = 1.5; RK4 is stable to 2.83); without, the axial step
           (as :func:`webmbs.solver.default_solver`). Generalised-alpha would leak the inertial
           frame's 7e6 m coordinates' error into the motion.
+
+        ``spin_rate`` [rad/s] sizes the steps and samples by that rate's period instead of
+        the web's own: a web spun up from rest (``spin_rate=0``) has no period of its own,
+        so give the rate it is spun up to.
         """
         v.one_of("frame", frame, ("orbital", "hill", "inertial"))
         if steps_per_spin is None:
             steps_per_spin = 800 if slack else 400
         steps = v.integer_at_least("steps_per_spin", steps_per_spin, 20)
         samples = v.integer_at_least("samples_per_spin", samples_per_spin, 4)
-        factor = v.in_range(
-            "step_factor", step_factor, 0.0, 2.8 / AXIAL_STEP_FACTOR, low_open=True
-        )
+        factor = v.in_range("step_factor", step_factor, 0.0, 2.8 / AXIAL_STEP_FACTOR, low_open=True)
         for name, flag in (("slack", slack), ("explicit", explicit)):
             if not isinstance(flag, bool):
                 raise InputError(f"'{name}' must be True or False (got {flag!r})")
-        interval = self.spin_period / samples
+        if spin_rate is None:
+            if self.spin_rate == 0.0:
+                raise InputError(
+                    "a web that starts at rest (spin_rate=0) has no spin period to size the "
+                    "steps by: give 'spin_rate', the rate [rad/s] it is spun up to"
+                )
+            period = self.spin_period
+        else:
+            period = 2.0 * np.pi / v.positive("spin_rate", abs(spin_rate), "rad/s")
+        interval = period / samples
         if frame == "inertial" or explicit:
             omega_max = self.network().highest_axial_frequency()
             # the axial step 0.5 / omega_max of default_solver, times step_factor if slack
@@ -325,7 +354,7 @@ class WebSystem:
             step = scale / omega_max if omega_max > 0 else interval
             step = interval / max(1, math.ceil(interval / min(step, interval) - 1e-9))
             return SolverSettings(method="RK44", step=step, output_interval=interval)
-        step = self.spin_period / steps
+        step = period / steps
         return SolverSettings(
             method="GeneralizedAlpha",
             step=step,
