@@ -122,8 +122,9 @@ def run(ctx: Context) -> list[CaseResult]:
             source="spun up and coasting, hub and net turn as one body with the motor's "
             "impulse I_s |w_s|; inertia at the rest shape",
             tolerance_reason="2e-3: the net still sloshes against the hub after the motor "
-            "stops (the hub's rate swings by about +-1.5 %, a 10 s mean leaves < 1e-3 of it, "
-            "measured 1e-4 to 2e-4), and the spin's stretch adds 2 eps ~ 1e-4 to the inertia",
+            "stops (the hub's rate swings by about +-1.5 %, a 10 s mean leaves < 1e-3 of it; "
+            "measured 2.5e-4 after 4 N m for 40 s, 5.7e-4 after the quick run's 8 N m for "
+            "20 s), and the spin's stretch adds 2 eps ~ 1e-4 to the inertia",
             detail=f"{common}; corner rates [rad/s] "
             + ", ".join(f"{x:.6f}" for x in rates)
             + f"; I = {inertia:.4f} kg m^2",
@@ -140,7 +141,8 @@ def run(ctx: Context) -> list[CaseResult]:
             "tied to the rim instead of booms the same net is pulled onto the hub (README)",
             tolerance_reason="2e-2: the corners (99 % of the net's mass) hang on 0.57 m ties "
             "from the boom tips and swing on them as the net sloshes; a tie 30 deg off "
-            "radial brings its corner in by 1 %",
+            "radial brings its corner in by 1 % (measured 7e-5, quick 4.5e-4; the rim-tied "
+            "net of tests/test_web_hub.py collapses to a fraction of its size)",
             detail=f"{common}; slack threads over the last 10 s {slack:.1%} of samples "
             f"(the sloshing: axial damping does not reach the net's in-plane swing); peak "
             f"tension {float(res['tension'].values.max()):.3f} N",
