@@ -61,6 +61,13 @@ class SolverSettings:
             set for generalised-alpha, symbolic for RK44).
         switch_iterations: active set: how many times one step is solved again with the
             switched threads before it is accepted (>= 1).
+        jacobian_every_step: generalised-alpha: compute the Newton Jacobian at the start of
+            every step (True) instead of keeping it while modified Newton contracts; runs
+            with length drives or robots always do. A spinning web needs it (issue 7): its
+            stiff threads turn by omega h per step, and a Jacobian one step old made
+            modified Newton diverge on every step (contractivity ~2.7), so Exudyn wasted
+            three iterations, restarted the step and took a fresh Jacobian anyway.
+            :meth:`webmbs.web.WebSystem.solver` sets it.
     """
 
     method: str = "RK44"
@@ -73,6 +80,7 @@ class SolverSettings:
     max_strain: float = 1.0
     thread_law: str = "auto"
     switch_iterations: int = 5
+    jacobian_every_step: bool = False
 
     def __post_init__(self) -> None:
         v.one_of("method", self.method, METHODS)
@@ -87,6 +95,10 @@ class SolverSettings:
             "switch_iterations",
             v.integer_at_least("switch_iterations", self.switch_iterations, 1),
         )
+        if not isinstance(self.jacobian_every_step, bool):
+            raise v.InputError(
+                f"'jacobian_every_step' must be True or False (got {self.jacobian_every_step!r})"
+            )
         object.__setattr__(self, "step", v.positive("step", self.step, "s"))
         object.__setattr__(
             self, "output_interval", v.positive("output_interval", self.output_interval, "s")

@@ -101,8 +101,15 @@ def _settings(
     # length drives and robots change the masses between steps; Exudyn must rebuild its
     # mass matrix
     ti.reuseConstantMassMatrix = not varying_mass
-    # and generalised-alpha's modified Newton needs a fresh Jacobian when the mass changes
-    ti.newton.modifiedNewtonJacUpdatePerStep = varying_mass
+    # a Jacobian at every step: with length drives and robots (varying_mass), and when the
+    # solver asks for it (spinning webs, SolverSettings.jacobian_every_step). Exudyn's
+    # residual recomputes the mass matrix, so a stale Jacobian only slows Newton down; but
+    # measured (issue 7): on the taut 401-node web, one spin, a Jacobian kept from the step
+    # before diverged on every step, and per step cut Newton iterations 2070 -> 526,
+    # Jacobians 736 -> 400 and the CPU time 2.9 -> 1.6 s, results equal to 2e-8. The
+    # 5-segment deployment keeps it: without, 206 instead of 10006 Jacobians, but 40 % more
+    # iterations and no faster (its cost is the drive's pre-step)
+    ti.newton.modifiedNewtonJacUpdatePerStep = varying_mass or solver.jacobian_every_step
     ti.newton.relativeTolerance = solver.newton_relative_tolerance
     ti.newton.absoluteTolerance = solver.newton_absolute_tolerance
     ti.generalizedAlpha.spectralRadius = solver.spectral_radius

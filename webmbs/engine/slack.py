@@ -74,6 +74,13 @@ class ActiveSetThreads:
         for k in changed:
             mbs.SetObjectParameter(self.objects[k], "activeConnector", bool(want[k]))
         self.active[changed] = want[changed]
+        if changed.size:
+            # the Jacobian Exudyn holds is the old set's: modified Newton diverged with it
+            # (contractivity 1e2-1e4), restarted after three wasted iterations, and its
+            # reference residual (adaptInitialResidual) had grown ~100 times, loosening the
+            # repeated solve's relative tolerance. Measured on the 401-node web with four
+            # robots, one spin: 358 such restarts -> 2 (issue 7)
+            mbs.solverSignalJacobianUpdate = True
         self.switches += changed.size
         return int(changed.size)
 

@@ -361,6 +361,9 @@ class WebSystem:
             output_interval=max(step, interval),
             spectral_radius=0.0 if slack else 0.8,
             thread_law="active_set",
+            # the web turns under its stiff threads: a Jacobian one step old makes modified
+            # Newton diverge (issue 7; SolverSettings.jacobian_every_step)
+            jacobian_every_step=True,
         )
 
     # -- discretisation ----------------------------------------------------------------------
