@@ -32,8 +32,9 @@ def validation_table(rows: list[dict]) -> str:
 def bench_table(rows: list[dict]) -> str:
     lines = [
         "| case | nodes | method, h | wall [s] | per orbit (web: per spin) [s] | steps | "
-        "real-time factor | x scipy | RK44 vs floor [us/step]; wall vs floor | target |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "real-time factor | x scipy | RK44 vs floor [us/step]; wall vs floor | target | "
+        "2 cores |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         target = (
@@ -51,11 +52,16 @@ def bench_table(rows: list[dict]) -> str:
         )
         if r.get("ratio_vs_floor") is not None:
             floor += f"; equal accuracy: {r['ratio_vs_floor']:.2f}x"
+        cores = ""
+        if r.get("speedup_2_threads") is not None:
+            cores = f"2 threads: x{r['speedup_2_threads']:.2f}"
+        elif r.get("speedup_2_workers") is not None:
+            cores = f"2 workers: x{r['speedup_2_workers']:.2f}"
         lines.append(
             f"| `{r['name']}` | {r.get('nodes', r['n_nodes'])} | {r['method']}, "
             f"{r['step_s']:.3g} s | {r['wall_s']:.3f} | {per} | {r['steps']} | "
             f"{r['real_time_factor']:.3g} | {r['ratio_vs_scipy_analytic']:.2f} | {floor} | "
-            f"{target} |"
+            f"{target} | {cores} |"
         )
     return "\n".join(lines)
 

@@ -15,6 +15,19 @@ and their ratio ``step_ratio_vs_floor`` (None where the floor does not apply: ri
 bodies, motors, reels, robots; ``floor_note`` says why). Cases with an
 ``accuracy_window`` also get ``ratio_vs_floor``: webmbs's wall per orbit over the floor's at
 its largest step that is as accurate (:func:`_equal_accuracy`); None elsewhere.
+
+Both cores (issue 7): every row gives the Exudyn ``threads`` its ``wall_s`` ran on (1).
+Cases with ``compare_threads`` rerun the same model with ``SolverSettings(threads=2)``
+(:func:`webmbs.bench_cores.thread_comparison`): ``wall_1_thread_s`` (the row's ``wall_s``),
+``wall_2_threads_s``, ``speedup_2_threads`` and how far the two end states are apart
+(``threads_max_position_diff_m``, ``threads_identical``); None on the other rows.
+:data:`~webmbs.bench_cores.STUDY_CASES` run identical-cost cases through the study runner
+(:func:`webmbs.studies.run_study`, a Dask LocalCluster) on 1 and on 2 worker processes
+(:func:`~webmbs.bench_cores.run_study_case`): ``wall_1_worker_s``, ``wall_2_workers_s``,
+``speedup_2_workers``.
+Those rows carry every key of the other rows, with ``wall_s`` the 2-worker wall time.
+``cpu_load_1min`` (the load average before the comparison) flags a busy machine, where
+the speed-ups mean little.
 """
 
 from __future__ import annotations
@@ -31,11 +44,19 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic, engine
+from webmbs.bench_cores import (
+    STUDY_CASES,
+    THREAD_KEYS,
+    StudyBenchCase,
+    run_study_case,
+    thread_comparison,
+)
 from webmbs.results import atomic_write
 from webmbs.solver import AXIAL_STEP_FACTOR
 from webmbs.units import deg, km
 
 BASELINE = "scipy_analytic"
+_SCIPY_BASELINE_NAME = BASELINE  # for webmbs.bench_cores
 
 
 @dataclass(frozen=True)
@@ -54,6 +75,7 @@ class BenchCase:
     repeat: int | None = None  # fewer repeats than the run's for the long cases
     # compare with the floor at equal accuracy over this window (orbits, or spins for a web)
     accuracy_window: float | None = None
+    compare_threads: bool = False  # rerun with 2 Exudyn threads (_thread_comparison)
 
 
 def dumbbell() -> wm.TetherSystem:
@@ -209,6 +231,7 @@ def _scaling_case(divisions: int, explicit: bool) -> BenchCase:
         steps=steps,
         explicit=explicit,
         repeat=1,
+        compare_threads=True,
     )
 
 
@@ -277,6 +300,7 @@ CASES = (
         spins=1.0,
         repeat=1,
         accuracy_window=0.25,
+        compare_threads=True,
     ),
     BenchCase(
         "web_400_nodes_4_robots_0.02_spin",
@@ -476,6 +500,10 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     if case.accuracy_window is not None and out["step_ratio_vs_floor"] is not None:
         period = sim.orbit_period if spin_period is None else spin_period
         out.update(_equal_accuracy(sim, case.accuracy_window * period, out["wall_per_orbit_s"]))
+    out["threads"] = sim.solver.threads
+    out.update(dict.fromkeys(THREAD_KEYS))
+    if case.compare_threads:
+        out.update(thread_comparison(case, sim, duration, traj, repeat))
     return out
 
 
@@ -490,18 +518,30 @@ def run_all(
     names: list[str] | None = None, repeat: int = 3, progress=print
 ) -> list[dict[str, Any]]:
     rows = []
-    for case in CASES:
+    for case in (*CASES, *STUDY_CASES):
         if names and not any(n in case.name for n in names):
             continue
-        row = run_case(case, repeat)
+        if isinstance(case, StudyBenchCase):
+            row = run_study_case(case, 1)  # one study on each: about 30 s
+        else:
+            row = run_case(case, repeat)
         rows.append(row)
         if progress:
             progress(
                 f"{row['name']:<46} wall {row['wall_s']:8.3f} s  steps {row['steps']:>8d}  "
                 f"RTF {row['real_time_factor']:10.0f}  x scipy {row[f'ratio_vs_{BASELINE}']:7.2f}  "
-                f"({row['method']}, h = {row['step_s']:.3g} s)"
+                f"({row['method']}, h = {row['step_s']:.3g} s){_cores_note(row)}"
             )
     return rows
+
+
+def _cores_note(row: dict[str, Any]) -> str:
+    """The progress line's speed-up on 2 threads or 2 workers, if measured."""
+    if row.get("speedup_2_threads") is not None:
+        return f"  2 threads x{row['speedup_2_threads']:.2f}"
+    if row.get("speedup_2_workers") is not None:
+        return f"  2 workers x{row['speedup_2_workers']:.2f}"
+    return ""
 
 
 def write_json(rows: list[dict[str, Any]], path: Path) -> Path:

@@ -1,0 +1,74 @@
+"""``webmbs bench``'s use of both cores (issue 7): the 1- against 2-thread comparison and
+the study on 1 against 2 Dask workers produce their row keys on tiny cases (no timing
+assertions: the speed-ups depend on the machine and its load)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from webmbs import bench
+
+TINY_WEB = bench.BenchCase(
+    "tiny_web_20_steps_rk44",
+    "3 x 3 reference web, 20 RK44 steps",
+    lambda: bench._web(3, 0),
+    0.0,
+    steps=20,
+    explicit=True,
+    repeat=1,
+    compare_threads=True,
+)
+
+
+def test_thread_comparison_keys_on_a_tiny_web():
+    """A compare_threads row gives both walls, the speed-up and the end-state difference
+    (within round-off of the web's 10 m size); the row still holds the contract keys."""
+    row = bench.run_case(TINY_WEB, repeat=1)
+    assert row["threads"] == 1 and row["nodes"] == 17
+    assert row["wall_1_thread_s"] == row["wall_s"] > 0 and row["wall_2_threads_s"] > 0
+    assert row["speedup_2_threads"] == pytest.approx(
+        row["wall_1_thread_s"] / row["wall_2_threads_s"]
+    )
+    assert 0.0 <= row["threads_max_position_diff_m"] < 1e-9
+    assert 0.0 <= row["threads_max_velocity_diff_m_s"] < 1e-9
+    assert isinstance(row["threads_identical"], bool)
+    assert row["cpu_load_1min"] >= 0.0
+    assert {"wall_s", "steps", "step_ratio_vs_floor", "ratio_vs_floor"} <= set(row)
+
+
+def test_rows_without_the_comparison_carry_none():
+    case = bench.BenchCase("tiny_web_no_threads", "", lambda: bench._web(3, 0), 0.0, steps=5)
+    row = bench.run_case(case, repeat=1)
+    assert row["threads"] == 1
+    assert all(row[k] is None for k in bench.THREAD_KEYS)
+
+
+def test_study_row_on_two_tiny_cases():
+    """2 short cases (2 x 2 web, 0.02 spin) on 1 and 2 Dask workers: both walls, the
+    speed-up, equal metrics, and every key the other rows have."""
+    pytest.importorskip("distributed")
+    case = bench.StudyBenchCase("tiny_study", "", cases=2, workers=2, divisions=2, spins=0.02)
+    row = bench.run_study_case(case)
+    assert row["cases"] == 2 and row["workers"] == 2 and row["nodes"] > 0
+    assert row["wall_s"] == row["wall_2_workers_s"] > 0 and row["wall_1_worker_s"] > 0
+    assert row["speedup_2_workers"] == pytest.approx(
+        row["wall_1_worker_s"] / row["wall_2_workers_s"]
+    )
+    assert row["workers_identical"] is True
+    assert row["case_wall_1_worker_s"] > 0 and row["case_wall_2_workers_s"] > 0
+    assert row["steps"] > 0 and math.isfinite(row["real_time_factor"])
+    reference = bench.run_case(
+        bench.BenchCase("tiny_web_keys", "", lambda: bench._web(2, 0), 0.0, steps=2), repeat=1
+    )
+    assert set(reference) <= set(row)
+
+
+def test_study_cases_are_listed_and_selected_by_name():
+    assert [c.name for c in bench.STUDY_CASES] == ["study_4_cases_2_workers"]
+    assert not set(c.name for c in bench.CASES) & set(c.name for c in bench.STUDY_CASES)
+    compared = [c.name for c in bench.CASES if c.compare_threads]
+    assert "web_400_nodes_1_spin" in compared
+    assert "web_10001_nodes_10_steps_implicit" in compared
+    assert "web_1025_nodes_200_steps_rk44" in compared
