@@ -19,8 +19,7 @@ import time
 
 from webmbs.model.robots import Robot, with_robots
 from webmbs.scripting import script_args
-from webmbs.web import graph_route
-from webmbs.web.reference import reference_mesh, reference_web
+from webmbs.web.reference import edge_route, reference_mesh, reference_web
 from webmbs.web.study import stability_sweep
 
 args = script_args(__doc__)
@@ -29,7 +28,7 @@ start = time.perf_counter()
 divisions = 4 if args.quick else 6
 mesh = reference_mesh(divisions)
 web = reference_web(divisions, mesh=mesh)
-route = graph_route(mesh, mesh.hub, f"r{divisions // 2}c0")  # hub to the middle of an edge
+route = edge_route(mesh, divisions)  # hub to the middle of an edge
 
 
 def robot_at_speed(speed: float):

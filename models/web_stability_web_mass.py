@@ -19,8 +19,7 @@ import time
 
 from webmbs.model.robots import Robot, with_robots
 from webmbs.scripting import script_args
-from webmbs.web import graph_route
-from webmbs.web.reference import reference_mesh, reference_web
+from webmbs.web.reference import edge_route, reference_mesh, reference_web
 from webmbs.web.study import stability_sweep
 
 args = script_args(__doc__)
@@ -28,7 +27,7 @@ start = time.perf_counter()
 
 divisions = 4 if args.quick else 6
 dyneema = reference_mesh(divisions)
-route = graph_route(dyneema, dyneema.hub, f"r{divisions // 2}c0")  # hub to an edge's middle
+route = edge_route(dyneema, divisions)  # hub to an edge's middle
 
 
 def web_of_mass(mass: float):

@@ -126,13 +126,12 @@ def _study_fixed(case: StudyBenchCase) -> dict[str, Any]:
 def _study_model(case: StudyBenchCase):
     """The model web_stability_case runs for the first case (for its step and size)."""
     from webmbs.model.robots import Robot, with_robots
-    from webmbs.web.reference import reference_web
-    from webmbs.web.topology import graph_route
+    from webmbs.web.reference import edge_route, reference_web
 
     fixed = _study_fixed(case)
     web = reference_web(case.divisions, spin_rate=fixed["spin_rate"], corner_masses=2.0)
     mesh = web.mesh
-    route = graph_route(mesh, mesh.hub, f"r{case.divisions // 2}c0")
+    route = edge_route(mesh, case.divisions)
     robot = Robot("r0", _STUDY_ROBOT_MASS, route, speed=0.5, acceleration=0.5)
     return web, with_robots(web, [robot])
 

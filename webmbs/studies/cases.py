@@ -83,9 +83,8 @@ def web_stability_case(
         run gave no samples (no equilibrium, or a stop at t = 0).
     """
     from webmbs.model.robots import Robot, with_robots
-    from webmbs.web.reference import reference_mesh, reference_web
+    from webmbs.web.reference import edge_route, reference_mesh, reference_web
     from webmbs.web.study import stability_sweep
-    from webmbs.web.topology import graph_route
 
     web_mass = v.positive("web_mass", web_mass, "kg")
     robot_mass = v.non_negative("robot_mass", robot_mass, "kg")
@@ -100,12 +99,15 @@ def web_stability_case(
         base, thread_density=base.thread_density * web_mass / base.total_mass
     )
     web = reference_web(
-        divisions, mesh=mesh, spin_rate=spin_rate, corner_masses=satellite_mass,
+        divisions,
+        mesh=mesh,
+        spin_rate=spin_rate,
+        corner_masses=satellite_mass,
         hub_mass=hub_mass,
     )
     model: Any = web
     if robot_mass > 0.0:
-        route = graph_route(mesh, mesh.hub, f"r{divisions // 2}c0")  # hub to an edge's middle
+        route = edge_route(mesh, divisions)
         robot = Robot("r0", robot_mass, route, speed=robot_speed, acceleration=robot_speed)
         model = with_robots(web, [robot])
     sweep = stability_sweep(

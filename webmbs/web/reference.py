@@ -52,6 +52,15 @@ def square_web_system(p: Mapping[str, Any]) -> WebSystem:
     )
 
 
+def edge_route(mesh: WebMesh, divisions: int) -> tuple[int, ...]:
+    """The robot route of the studies on a square mesh of ``divisions`` cells a side: from
+    the hub along the grid to the middle of the edge at x = -side / 2 (node
+    ``r{divisions // 2}c0``), mesh node indices."""
+    from webmbs.web.topology import graph_route
+
+    return graph_route(mesh, mesh.hub, f"r{divisions // 2}c0")
+
+
 def reference_web(divisions: int, mesh: WebMesh | None = None, **changes: Any) -> WebSystem:
     """The reference web (module notes) with ``divisions`` cells per edge, or on ``mesh``;
     ``changes`` replace any other :class:`WebSystem` argument."""
@@ -69,4 +78,10 @@ def reference_web(divisions: int, mesh: WebMesh | None = None, **changes: Any) -
     )
 
 
-__all__ = ["REFERENCE_PARAMETERS", "reference_mesh", "reference_web", "square_web_system"]
+__all__ = [
+    "REFERENCE_PARAMETERS",
+    "edge_route",
+    "reference_mesh",
+    "reference_web",
+    "square_web_system",
+]
