@@ -157,8 +157,13 @@ def test_release_detaches_the_payload_inside_the_run(orbit):
     """
     from webmbs.model.events import Release
 
-    system = wm.TetherSystem(orbit, wm.Tether(10e3, 1e6, 0.0), wm.PointMass(1000.0),
-                             wm.PointMass(10.0), releases=(Release("end_b", time=600.0),))
+    system = wm.TetherSystem(
+        orbit,
+        wm.Tether(10e3, 1e6, 0.0),
+        wm.PointMass(1000.0),
+        wm.PointMass(10.0),
+        releases=(Release("end_b", time=600.0),),
+    )
     res = wm.Simulation(system, frame="inertial").run(duration=2000.0)
     t_cut = res.metadata["cut_times_s"]["release end_b"]
     assert 600.0 <= t_cut < 600.0 + res.metadata["solver"]["step"] + 1e-9
@@ -177,8 +182,9 @@ def test_overloaded_segment_breaks_and_carries_no_load(orbit):
     the ends then fly apart and the segment reports no tension."""
     weak = wm.Material("weak", 970.0, 1e9, 1e5, "test material, 0.1 MPa strength")
     tether = wm.Tether.from_material(weak, 1000.0, diameter=5e-3)  # breaks at 2 N
-    system = wm.TetherSystem(orbit, tether, wm.PointMass(50.0), wm.PointMass(50.0),
-                             attitude=wm.Attitude(psi_rate=0.01))  # 2.5 N of tension
+    system = wm.TetherSystem(
+        orbit, tether, wm.PointMass(50.0), wm.PointMass(50.0), attitude=wm.Attitude(psi_rate=0.01)
+    )  # 2.5 N of tension
     res = wm.Simulation(system, frame="inertial").run(duration=300.0)
     t_break = res.metadata["cut_times_s"]["break segment 0"]
     assert t_break == pytest.approx(res.time[1])  # found at the first sample after t = 0

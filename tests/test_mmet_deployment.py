@@ -32,8 +32,13 @@ def _mmet(orbit, mass_per_length, reel=None, n_segments=1, **changes):
     base = dict(
         orbit=orbit,
         facility=RigidBody.disc(M_FACILITY, 2.0),
-        tether=wm.Tether(length=L_CABLE, axial_stiffness=EA, mass_per_length=mass_per_length,
-                         n_segments=n_segments, damping_ratio=0.1),
+        tether=wm.Tether(
+            length=L_CABLE,
+            axial_stiffness=EA,
+            mass_per_length=mass_per_length,
+            n_segments=n_segments,
+            damping_ratio=0.1,
+        ),
         payload_a=wm.PointMass(M_PAYLOAD, "A"),
         payload_b=wm.PointMass(M_PAYLOAD, "B"),
         hub_radius=HUB,
@@ -203,8 +208,9 @@ def test_asymmetric_payout_recoils_the_facility(circular):
     reel = _drum_reel()
     r, v = circular.state()
     heavy_b = wm.PointMass(3 * M_PAYLOAD, "B")
-    cable_b = wm.Tether(length=L_CABLE, axial_stiffness=EA, mass_per_length=5e-2,
-                        n_segments=2, damping_ratio=0.1)
+    cable_b = wm.Tether(
+        length=L_CABLE, axial_stiffness=EA, mass_per_length=5e-2, n_segments=2, damping_ratio=0.1
+    )
     models = {
         "two arms": _mmet(circular, 1e-2, reel=reel, payload_b=heavy_b, tether_b=cable_b),
         "one arm": _mmet(circular, 1e-2, reel=reel, payload_a=None),

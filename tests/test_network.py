@@ -79,7 +79,8 @@ def test_highest_frequency_bounds_the_dumbbell_mode(orbit):
 def test_tether_below_the_surface_is_refused():
     """A hanging tether whose lower end would start inside the Earth is an input error."""
     orbit = wm.Orbit.circular(altitude=200 * km)
-    system = wm.TetherSystem(orbit, wm.Tether(600 * km, 1e6, 0.0), wm.PointMass(1.0),
-                             wm.PointMass(1.0))
+    system = wm.TetherSystem(
+        orbit, wm.Tether(600 * km, 1e6, 0.0), wm.PointMass(1.0), wm.PointMass(1.0)
+    )
     with pytest.raises(wm.InputError, match="below the surface of Earth"):
         system.network()

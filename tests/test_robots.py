@@ -204,7 +204,5 @@ def test_orbital_frame_terms_match_the_inertial_frame():
     rel = {f: r["relative_position"].values for f, r in out.items()}
     assert np.max(np.abs(rel["orbital"] - plain["relative_position"].values)) > 10.0
     np.testing.assert_allclose(rel["orbital"], rel["inertial"], atol=1e-4)
-    robot_rel = {
-        f: r["robot_position_r"].values - r["com_position"].values for f, r in out.items()
-    }
+    robot_rel = {f: r["robot_position_r"].values - r["com_position"].values for f, r in out.items()}
     np.testing.assert_allclose(robot_rel["orbital"], robot_rel["inertial"], atol=1e-4)

@@ -56,7 +56,12 @@ def test_grid_levels_order_and_ids():
     assert d.kind == "grid" and len(d) == 6
     assert [c.case_id for c in d.cases] == [f"case-{k:04d}" for k in range(6)]
     assert [(c.values["x"], c.values["y"]) for c in d.cases] == [
-        (0.5, 0.1), (0.5, 1.0), (1.25, 0.1), (1.25, 1.0), (2.0, 0.1), (2.0, 1.0)
+        (0.5, 0.1),
+        (0.5, 1.0),
+        (1.25, 0.1),
+        (1.25, 1.0),
+        (2.0, 0.1),
+        (2.0, 1.0),
     ]
     log = grid([Parameter("m", "kg", 0.01, 1.0, log=True)], points=3)
     assert [c.values["m"] for c in log.cases] == pytest.approx([0.01, 0.1, 1.0])
@@ -138,7 +143,10 @@ def test_design_size_errors():
 def scheduler():
     """A real dask.distributed cluster on loopback: 2 single-threaded worker processes."""
     cluster = distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, host="127.0.0.1", processes=True,
+        n_workers=2,
+        threads_per_worker=1,
+        host="127.0.0.1",
+        processes=True,
         dashboard_address="127.0.0.1:0",
     )
     yield cluster.scheduler_address
@@ -154,8 +162,14 @@ def test_study_records_failures_and_writes_the_table(scheduler, tmp_path):
     """Every case is computed on the workers; a failing case is recorded with its error and
     traceback while the others finish; the CSV carries units and the closed-form values."""
     design = grid([X, Y], points=3, seed=11)
-    table = run_study(cases.product_case, design, tmp_path, fixed={"fail_above": 1.5},
-                      scheduler=scheduler, progress=False)
+    table = run_study(
+        cases.product_case,
+        design,
+        tmp_path,
+        fixed={"fail_above": 1.5},
+        scheduler=scheduler,
+        progress=False,
+    )
     assert table.complete and len(table.ok) == 4 and len(table.failed) == 2
     for r in table.failed:
         assert r.parameters["x"] == 2.0
@@ -167,8 +181,14 @@ def test_study_records_failures_and_writes_the_table(scheduler, tmp_path):
         assert r.worker.startswith("tcp://127.0.0.1:")
     assert len({r.worker for r in table.records}) == 2, "both workers should take cases"
     rows = _read_csv(tmp_path / "study.csv")
-    assert list(rows[0])[:6] == ["case_id", "x [kg]", "y [rad/s]", "status",
-                                 "product [kg rad/s]", "stable"]
+    assert list(rows[0])[:6] == [
+        "case_id",
+        "x [kg]",
+        "y [rad/s]",
+        "status",
+        "product [kg rad/s]",
+        "stable",
+    ]
     assert [row["status"] for row in rows] == ["ok"] * 4 + ["failed"] * 2
     assert float(rows[3]["product [kg rad/s]"]) == 1.25 and rows[3]["stable"] == "False"
     assert rows[4]["product [kg rad/s]"] == "" and "above 1.5" in rows[4]["error"]
@@ -186,14 +206,15 @@ def test_local_cluster_and_scheduler_address_give_the_same_results(scheduler, tm
     """scheduler=None (a LocalCluster started by run_study) and a scheduler address give the
     same metrics, including those drawn from the per-case seed."""
     design = latin_hypercube([X, Parameter("y", "rad/s", 0.1, 1.0)], n=6, seed=5)
-    remote = run_study(cases.product_case, design, tmp_path / "remote", scheduler=scheduler,
-                       progress=False)
-    local = run_study(cases.product_case, design, tmp_path / "local", n_workers=2,
-                      progress=False)
+    remote = run_study(
+        cases.product_case, design, tmp_path / "remote", scheduler=scheduler, progress=False
+    )
+    local = run_study(cases.product_case, design, tmp_path / "local", n_workers=2, progress=False)
     assert [dict(r.metrics) for r in local.records] == [dict(r.metrics) for r in remote.records]
     noise = [r.metrics["noise"] for r in local.records]
-    assert noise == [float(np.random.default_rng(design.case_seed(k)).standard_normal())
-                     for k in range(6)]
+    assert noise == [
+        float(np.random.default_rng(design.case_seed(k)).standard_normal()) for k in range(6)
+    ]
     assert len(set(noise)) == 6
 
 
@@ -204,18 +225,23 @@ def test_resume_does_not_recompute_finished_cases(scheduler, tmp_path):
     log.mkdir()
     design = grid([X, Y], points=3)
     fixed = {"call_log": str(log)}
-    run_study(cases.product_case, design, tmp_path / "s", fixed=fixed, scheduler=scheduler,
-              progress=False)
+    run_study(
+        cases.product_case, design, tmp_path / "s", fixed=fixed, scheduler=scheduler, progress=False
+    )
     assert set(cases.calls(log).values()) == {1} and len(cases.calls(log)) == 6
     folder = tmp_path / "s" / "cases"
     (folder / "case-0001.json").unlink()  # as if killed before these two finished
     (folder / "case-0004.json").unlink()
     kept = {p.name: p.read_bytes() for p in folder.iterdir()}
-    table = run_study(cases.product_case, design, tmp_path / "s", fixed=fixed,
-                      scheduler=scheduler, progress=False)
+    table = run_study(
+        cases.product_case, design, tmp_path / "s", fixed=fixed, scheduler=scheduler, progress=False
+    )
     counts = cases.calls(log)
-    again = {cases.tag(x=c.values["x"], y=c.values["y"]) for c in design.cases
-             if c.case_id in ("case-0001", "case-0004")}
+    again = {
+        cases.tag(x=c.values["x"], y=c.values["y"])
+        for c in design.cases
+        if c.case_id in ("case-0001", "case-0004")
+    }
     assert {t for t, k in counts.items() if k == 2} == again
     assert all(k == 1 for t, k in counts.items() if t not in again)
     assert {p.name: p.read_bytes() for p in folder.iterdir() if p.name in kept} == kept
@@ -228,7 +254,8 @@ def test_killed_study_leaves_a_consistent_table_and_resumes(scheduler, tmp_path)
     log, out = tmp_path / "log", tmp_path / "s"
     log.mkdir()
     script = tmp_path / "run.py"
-    script.write_text(textwrap.dedent(f"""
+    script.write_text(
+        textwrap.dedent(f"""
         from webmbs.studies import Parameter, grid, run_study
         from webmbs.studies._testing import product_case
         if __name__ == "__main__":
@@ -236,7 +263,8 @@ def test_killed_study_leaves_a_consistent_table_and_resumes(scheduler, tmp_path)
             run_study(product_case, design, {str(out)!r}, scheduler={scheduler!r},
                       fixed={{"y": 1.0, "call_log": {str(log)!r}, "delay": 0.25}},
                       progress=False)
-    """))
+    """)
+    )
     proc = subprocess.Popen([sys.executable, str(script)], start_new_session=True)
     deadline = time.monotonic() + 30
     while time.monotonic() < deadline and len(list((out / "cases").glob("*.json"))) < 3:
@@ -251,8 +279,14 @@ def test_killed_study_leaves_a_consistent_table_and_resumes(scheduler, tmp_path)
     assert listed <= done
     before = cases.calls(log)
     design = grid([Parameter("x", "kg", 0.5, 2.0)], points=12)
-    table = run_study(cases.product_case, design, out, scheduler=scheduler, progress=False,
-                      fixed={"y": 1.0, "call_log": str(log), "delay": 0.25})
+    table = run_study(
+        cases.product_case,
+        design,
+        out,
+        scheduler=scheduler,
+        progress=False,
+        fixed={"y": 1.0, "call_log": str(log), "delay": 0.25},
+    )
     after = cases.calls(log)
     assert table.complete and len(table.ok) == 12
     for c in design.cases:
@@ -265,14 +299,16 @@ def test_bad_returns_and_undeclared_metrics(scheduler, tmp_path):
     """A case returning a wrong metric name or a non-mapping fails with a clear error; a
     function declaring no metrics gets its returned names with unknown units."""
     design = grid([Parameter("x", "m", values=[-1.0, 0.5, 2.0])])
-    table = run_study(cases.wrong_return_case, design, tmp_path / "w", scheduler=scheduler,
-                      progress=False)
+    table = run_study(
+        cases.wrong_return_case, design, tmp_path / "w", scheduler=scheduler, progress=False
+    )
     errors = [r.error for r in table.records]
     assert "must return a mapping" in errors[0]
     assert errors[1] == "" and table.records[1].metrics == {"value": 0.5}
     assert "unknown: ['valeu']; missing: ['value']" in errors[2]
-    free = run_study(cases.undeclared_case, design, tmp_path / "u", scheduler=scheduler,
-                     progress=False)
+    free = run_study(
+        cases.undeclared_case, design, tmp_path / "u", scheduler=scheduler, progress=False
+    )
     assert free.metrics["square"].unit == "" and free.column("square").tolist() == [1, 0.25, 4]
 
 
@@ -288,8 +324,11 @@ def test_a_case_that_kills_its_worker_is_recorded(scheduler, tmp_path):
 def test_run_study_argument_errors(tmp_path):
     """Unknown parameter names give the closest ones; bad arguments are named; a folder
     holding another study is refused (no cluster is started for any of these)."""
-    with pytest.raises(InputError, match=r"unknown parameter of the case function 'xx'; "
-                                         r"closest: \['x'\]"):
+    with pytest.raises(
+        InputError,
+        match=r"unknown parameter of the case function 'xx'; "
+        r"closest: \['x'\]",
+    ):
         run_study(cases.product_case, grid([Parameter("xx", "kg", 0, 1), Y]), tmp_path)
     with pytest.raises(InputError, match=r"needs \['y'\]"):
         run_study(cases.product_case, grid([X]), tmp_path)
@@ -299,8 +338,10 @@ def test_run_study_argument_errors(tmp_path):
         run_study(cases.product_case, grid([X, Y]), tmp_path, scheduler="localhost")
     with pytest.raises(InputError, match="'seed' cannot be a fixed argument"):
         run_study(cases.product_case, grid([X, Y]), tmp_path, fixed={"seed": 1})
-    records = tuple(CaseRecord(c.case_id, c.index, c.values, "ok", {"product": 1.0})
-                    for c in grid([X, Y], 2).cases)
+    records = tuple(
+        CaseRecord(c.case_id, c.index, c.values, "ok", {"product": 1.0})
+        for c in grid([X, Y], 2).cases
+    )
     StudyTable(grid([X, Y], 2), records, {}, "other:fn").write(tmp_path)
     with pytest.raises(InputError, match="holds another study"):
         run_study(cases.product_case, grid([X, Y], 2), tmp_path, progress=False)
@@ -373,12 +414,13 @@ def test_spec_runs_through_the_command(scheduler, tmp_path, capsys):
 
 def test_spec_with_a_script_file_case(scheduler, tmp_path):
     """A case function in a script beside the spec ('my_cases.py:fn') runs on the workers."""
-    (tmp_path / "my_cases.py").write_text(
-        "def double(x):\n    return {'twice': 2 * x}\n"
-    )
+    (tmp_path / "my_cases.py").write_text("def double(x):\n    return {'twice': 2 * x}\n")
     text = SPEC.replace("webmbs.studies._testing:product_case", "my_cases.py:double")
-    text = text.replace("[parameters.y]\nunit = \"rad/s\"\nlow = 0.1\nhigh = 1.0\nlog = true\n",
-                        "").replace("fail_above = 1.7", "").replace('pairs = [["x", "y"]]', "")
+    text = (
+        text.replace('[parameters.y]\nunit = "rad/s"\nlow = 0.1\nhigh = 1.0\nlog = true\n', "")
+        .replace("fail_above = 1.7", "")
+        .replace('pairs = [["x", "y"]]', "")
+    )
     spec = _spec(tmp_path, text.format(out=tmp_path / "o", scheduler=scheduler))
     assert cli.run(_args(spec, no_progress=True)) == 0
     table = StudyTable.load(tmp_path / "o")
@@ -388,20 +430,27 @@ def test_spec_with_a_script_file_case(scheduler, tmp_path):
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        (('[design]', '[desing]'), r"unknown key 'desing'; closest: \['design'"),
-        (('[parameters.y]', '[parameters.yy]'),
-         r"unknown parameter of the case function 'yy'; closest: \['y'\]"),
-        (('high = 2.0', 'hihg = 2.0'), r"unknown key in \[parameters.x\] 'hihg'; closest: "
-                                      r"\['high'\]"),
-        (('n = 6', 'n = "6"'), r"'design.n' must be an integer >= 1 \(got str '6'\)"),
-        (('n = 6', 'n = 0'), r"'design.n' must be an integer >= 1 \(got 0\)"),
+        (("[design]", "[desing]"), r"unknown key 'desing'; closest: \['design'"),
+        (
+            ("[parameters.y]", "[parameters.yy]"),
+            r"unknown parameter of the case function 'yy'; closest: \['y'\]",
+        ),
+        (
+            ("high = 2.0", "hihg = 2.0"),
+            r"unknown key in \[parameters.x\] 'hihg'; closest: "
+            r"\['high'\]",
+        ),
+        (("n = 6", 'n = "6"'), r"'design.n' must be an integer >= 1 \(got str '6'\)"),
+        (("n = 6", "n = 0"), r"'design.n' must be an integer >= 1 \(got 0\)"),
         (('kind = "latin_hypercube"', 'kind = "latin"'), r"unknown design kind 'latin'"),
-        (('fail_above = 1.7', 'fail_abve = 1.7'), r"closest: \['fail_above'\]"),
-        (('unit = "kg"', 'unit = 1'), r"'parameters.x.unit' must be a string \(got int 1\)"),
+        (("fail_above = 1.7", "fail_abve = 1.7"), r"closest: \['fail_above'\]"),
+        (('unit = "kg"', "unit = 1"), r"'parameters.x.unit' must be a string \(got int 1\)"),
         (('pairs = [["x", "y"]]', 'pairs = [["x", "z"]]'), r"map pair 'z'; valid: \['x', 'y'\]"),
-        (('seed = 3', 'seed = [3'), "is not valid TOML"),
-        (('case = "webmbs.studies._testing:product_case"', 'case = "nowhere.py:f"'),
-         "names no readable file"),
+        (("seed = 3", "seed = [3"), "is not valid TOML"),
+        (
+            ('case = "webmbs.studies._testing:product_case"', 'case = "nowhere.py:f"'),
+            "names no readable file",
+        ),
     ],
 )
 def test_spec_errors_name_the_key_and_the_closest(tmp_path, change, message):
@@ -423,16 +472,19 @@ def test_unreadable_spec_gives_exit_status_2(tmp_path, capsys):
 def _table() -> StudyTable:
     """A 3 x 3 x 2 grid with metric = x (monotone in x, independent of y), stable = x < 1.5,
     and the cases at x = 2 with z = 1 failed."""
-    design = grid([X, Parameter("y", "rad/s", 0.1, 1.0, log=True),
-                   Parameter("z", "", values=[1, 2])], points=3)
+    design = grid(
+        [X, Parameter("y", "rad/s", 0.1, 1.0, log=True), Parameter("z", "", values=[1, 2])],
+        points=3,
+    )
     records = []
     for c in design.cases:
         x, z = c.values["x"], c.values["z"]
         if x == 2.0 and z == 1:
             records.append(CaseRecord(c.case_id, c.index, c.values, "failed", error="E: no"))
         else:
-            records.append(CaseRecord(c.case_id, c.index, c.values, "ok",
-                                      {"metric": x, "stable": x < 1.5}))
+            records.append(
+                CaseRecord(c.case_id, c.index, c.values, "ok", {"metric": x, "stable": x < 1.5})
+            )
     metrics = {"metric": Metric("metric", "m"), "stable": Metric("stable")}
     return StudyTable(design, tuple(records), metrics, "t:f")
 
@@ -447,7 +499,9 @@ def test_sensitivity_ranks_and_stable_fractions(tmp_path):
     assert s.rho("y", "metric") == pytest.approx(0.0, abs=1e-12)
     x_bins = [b for b in s.fractions if b.parameter == "x"]
     assert [(b.low, b.cases, b.failed, b.fraction) for b in x_bins] == [
-        (0.5, 6, 0, 1.0), (1.25, 6, 0, 1.0), (2.0, 3, 3, 0.0)
+        (0.5, 6, 0, 1.0),
+        (1.25, 6, 0, 1.0),
+        (2.0, 3, 3, 0.0),
     ]
     paths = write_sensitivity(table, tmp_path)
     assert set(paths) == {"markdown", "correlations", "fractions"}
@@ -461,8 +515,11 @@ def test_maps_for_each_pair(tmp_path):
     """One PNG per pair (by default every pair), for a verdict or a numeric metric."""
     table = _table()
     paths = stability_maps(table, tmp_path)
-    assert [p.name for p in paths] == ["map_stable_y_vs_x.png", "map_stable_z_vs_x.png",
-                                       "map_stable_z_vs_y.png"]
+    assert [p.name for p in paths] == [
+        "map_stable_y_vs_x.png",
+        "map_stable_z_vs_x.png",
+        "map_stable_z_vs_y.png",
+    ]
     assert all(p.stat().st_size > 1000 for p in paths)
     (numeric,) = stability_maps(table, tmp_path, pairs=[("y", "x")], metric="metric")
     assert numeric.name == "map_metric_x_vs_y.png"
@@ -478,8 +535,7 @@ def test_web_stability_case_feels_the_robot():
     a 2 kg robot crawling out moves it; metrics are the declared ones."""
     from webmbs.studies.cases import web_stability_case
 
-    kw = {"web_mass": 0.2, "spin_rate": 0.5, "satellite_mass": 2.0, "divisions": 2,
-          "spins": 0.5}
+    kw = {"web_mass": 0.2, "spin_rate": 0.5, "satellite_mass": 2.0, "divisions": 2, "spins": 0.5}
     bare = web_stability_case(robot_mass=0.0, **kw)
     loaded = web_stability_case(robot_mass=2.0, **kw)
     assert set(bare) == set(web_stability_case.metrics)
@@ -494,13 +550,19 @@ def test_release_case_seeded_jitter():
     timing jitter is reproducible by seed and changes with it."""
     from webmbs.studies.cases import release_case
 
-    kw = {"spin_rate": 0.02, "tether_length": 40e3, "payload_mass": 500.0,
-          "counterweight_mass": 500.0}
+    kw = {
+        "spin_rate": 0.02,
+        "tether_length": 40e3,
+        "payload_mass": 500.0,
+        "counterweight_mass": 500.0,
+    }
     nominal = release_case(**kw)
     assert nominal["apogee_altitude"] > 400e3 + 20e3 and nominal["escaped"] is False
     assert nominal["release_time"] == 0.0
-    a, b = release_case(**kw, timing_jitter=0.1, seed=1), release_case(**kw, timing_jitter=0.1,
-                                                                         seed=1)
+    a, b = (
+        release_case(**kw, timing_jitter=0.1, seed=1),
+        release_case(**kw, timing_jitter=0.1, seed=1),
+    )
     c = release_case(**kw, timing_jitter=0.1, seed=2)
     assert a == b and a["release_time"] != c["release_time"] != 0.0
     assert set(a) == set(release_case.metrics)

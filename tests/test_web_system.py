@@ -123,15 +123,17 @@ def test_rigid_hub_mass_and_a_tilted_plane(leo, mesh):
     """A RigidBody hub puts its mass on the hub node; a web normal along-track lies in the
     radial-normal plane, its x axis radial, and spins at spin_rate alone (the orbit's rate
     has no component along that normal)."""
-    system = web(leo, mesh, hub=wm.RigidBody.disc(50.0, radius=1.0), hub_mass=0.0,
-                 normal=(0.0, 2.0, 0.0))
+    system = web(
+        leo, mesh, hub=wm.RigidBody.disc(50.0, radius=1.0), hub_mass=0.0, normal=(0.0, 2.0, 0.0)
+    )
     net = system.network()
     assert net.masses[mesh.hub] == pytest.approx(mesh.lumped_masses()[mesh.hub] + 50.0)
     assert net.bodies == ()
     assert system.normal == (0.0, 1.0, 0.0)
     assert system.inertial_spin_rate == SPIN
-    np.testing.assert_allclose(web_plane_basis((0, 1, 0)), [[1, 0, 0], [0, 0, 1], [0, -1, 0]],
-                               atol=1e-15)
+    np.testing.assert_allclose(
+        web_plane_basis((0, 1, 0)), [[1, 0, 0], [0, 0, 1], [0, -1, 0]], atol=1e-15
+    )
     basis = system.plane_basis()
     np.testing.assert_allclose(basis.T @ basis, np.eye(3), atol=1e-15)
     np.testing.assert_allclose(basis[:, 2], leo.lvlh_basis()[:, 1], atol=1e-15)
@@ -266,12 +268,14 @@ def test_bad_input_is_refused_by_name(leo, mesh):
         args = dict(orbit=leo, mesh=mesh, spin_rate=SPIN, hub_mass=HUB)
         with pytest.raises(InputError, match=message):
             WebSystem(**{**args, **change})
-    hubless = web_from_graph([[0, 0], [1, 0]], [[0, 1]], thread_area=1e-6,
-                             thread_modulus=1e9, thread_density=1e3)
+    hubless = web_from_graph(
+        [[0, 0], [1, 0]], [[0, 1]], thread_area=1e-6, thread_modulus=1e9, thread_density=1e3
+    )
     with pytest.raises(InputError, match="'mesh' must have a hub node"):
         WebSystem(leo, hubless, SPIN)
-    weightless = web_from_graph([[0, 0], [1, 0]], [[0, 1]], thread_area=1e-6,
-                                thread_modulus=1e9, thread_density=0.0, hub=0)
+    weightless = web_from_graph(
+        [[0, 0], [1, 0]], [[0, 1]], thread_area=1e-6, thread_modulus=1e9, thread_density=0.0, hub=0
+    )
     with pytest.raises(InputError, match=r"'mesh' node 1 \('n1'\) has no mass"):
         WebSystem(leo, weightless, SPIN, hub_mass=1.0)
     with pytest.raises(InputError, match="'corner_masses' must be 0 \\[kg\\]: the mesh has no"):

@@ -196,8 +196,6 @@ def _same_arm(q: int, outer: int, n: int) -> bool:
     return (q - 1) // n == (outer - 1) // n
 
 
-
-
 def _square_taut(ctx: Context) -> CaseResult:
     mesh = square_web(20.0, 4, material="dyneema", thread_diameter=0.5e-3)
     system = _free_web(mesh)

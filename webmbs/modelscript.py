@@ -30,8 +30,6 @@ from webmbs.errors import InputError
 _SCALAR_TYPES = (bool, int, float, str)
 
 
-
-
 def check_parameters(spec: Any, where: str = "PARAMETERS") -> dict[str, tuple[Any, str, str]]:
     """Validate a ``PARAMETERS`` dict ``{name: (default, unit, description)}``."""
     if not isinstance(spec, Mapping) or not spec:

@@ -144,9 +144,7 @@ class Simulation:
         if orbits is not None:
             duration = v.positive("orbits", orbits) * self.orbit_period
         duration = v.positive("duration", duration, "s")
-        built = engine.build(
-            self.network, self.frame, thread_law=self.solver.engine_thread_law
-        )
+        built = engine.build(self.network, self.frame, thread_law=self.solver.engine_thread_law)
         monitor = self._monitor(built)
         if progress is not None:
             checks = monitor

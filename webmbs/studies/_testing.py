@@ -42,9 +42,15 @@ def tag(**values: float) -> str:
     stable=("", "x * y < 1"),
     noise=("", "a standard normal draw from the per-case seed"),
 )
-def product_case(x: float, y: float, *, fail_above: float = math.inf,
-                 call_log: str | None = None, delay: float = 0.0,
-                 seed: int = 0) -> dict[str, float | bool]:
+def product_case(
+    x: float,
+    y: float,
+    *,
+    fail_above: float = math.inf,
+    call_log: str | None = None,
+    delay: float = 0.0,
+    seed: int = 0,
+) -> dict[str, float | bool]:
     """x [kg] * y [rad/s]; raises ``ValueError`` if x > ``fail_above``; takes ``delay`` [s]."""
     _log(call_log, x=x, y=y)
     time.sleep(delay)

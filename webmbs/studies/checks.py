@@ -37,9 +37,7 @@ def check_arguments(
     ``**kwargs``), none may be given twice, none may be ``seed`` when ``fn`` takes one
     (the runner passes it), and every required argument must be given."""
     params = signature(fn).parameters
-    keywords = {
-        n for n, p in params.items() if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)
-    }
+    keywords = {n for n, p in params.items() if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)}
     open_kwargs = any(p.kind == p.VAR_KEYWORD for p in params.values())
     names = list(parameters)
     both = sorted(set(names) & set(fixed))
@@ -55,13 +53,10 @@ def check_arguments(
             if name not in keywords and not open_kwargs:
                 raise unknown_name(f"{what} of the case function", name, keywords - {"seed"})
     given = set(names) | set(fixed) | {"seed"}
-    missing = [
-        n for n in keywords - given if params[n].default is inspect.Parameter.empty
-    ]
+    missing = [n for n in keywords - given if params[n].default is inspect.Parameter.empty]
     if missing:
         raise InputError(
-            f"the case function needs {sorted(missing)}: give them as parameters or fixed "
-            "arguments"
+            f"the case function needs {sorted(missing)}: give them as parameters or fixed arguments"
         )
 
 

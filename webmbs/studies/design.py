@@ -67,8 +67,9 @@ class Parameter:
             raise InputError(f"'name' must be a Python identifier (got {self.name!r})")
         where = f"parameter {self.name!r}"
         if not isinstance(self.unit, str):
-            raise InputError(f"{where}: 'unit' must be a string, '' if dimensionless "
-                             f"(got {self.unit!r})")
+            raise InputError(
+                f"{where}: 'unit' must be a string, '' if dimensionless (got {self.unit!r})"
+            )
         if not isinstance(self.log, bool):
             raise InputError(f"{where}: 'log' must be True or False (got {self.log!r})")
         has_range = self.low is not None or self.high is not None
@@ -81,8 +82,9 @@ class Parameter:
             if isinstance(self.values, (str, bytes)) or not isinstance(
                 self.values, (Sequence, np.ndarray)
             ):
-                raise InputError(f"{where}: 'values' must be a list of numbers "
-                                 f"(got {self.values!r})")
+                raise InputError(
+                    f"{where}: 'values' must be a list of numbers (got {self.values!r})"
+                )
             values = tuple(_number(f"{self.name}.values", x, self.unit) for x in self.values)
             if not values:
                 raise InputError(f"{where}: 'values' must hold at least one number (got [])")
@@ -105,8 +107,9 @@ class Parameter:
                 f"(got low={low!r}, high={high!r})"
             )
         if self.log and low <= 0.0:
-            raise InputError(f"{where}: 'log' needs low > 0{v.unit_suffix(self.unit)} "
-                             f"(got {low!r})")
+            raise InputError(
+                f"{where}: 'log' needs low > 0{v.unit_suffix(self.unit)} (got {low!r})"
+            )
         object.__setattr__(self, "low", low)
         object.__setattr__(self, "high", high)
 
@@ -188,16 +191,19 @@ class Design:
         v.one_of("kind", self.kind, KINDS)
         object.__setattr__(self, "parameters", _check_parameters(self.parameters))
         if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)):
-            raise InputError(f"'seed' must be an integer (got {type(self.seed).__name__} "
-                             f"{self.seed!r})")
+            raise InputError(
+                f"'seed' must be an integer (got {type(self.seed).__name__} {self.seed!r})"
+            )
         object.__setattr__(self, "seed", int(self.seed))
         object.__setattr__(self, "points", MappingProxyType(dict(self.points)))
         object.__setattr__(self, "cases", tuple(self.cases))
         names = set(self.names)
         for k, case in enumerate(self.cases):
             if case.index != k or set(case.values) != names:
-                raise InputError(f"case {k} must have index {k} and a value for each of "
-                                 f"{sorted(names)} (got {case!r})")
+                raise InputError(
+                    f"case {k} must have index {k} and a value for each of "
+                    f"{sorted(names)} (got {case!r})"
+                )
 
     def __len__(self) -> int:
         return len(self.cases)
@@ -293,8 +299,10 @@ def grid(
     if isinstance(points, Mapping):
         unknown = sorted(set(points) - {p.name for p in params})
         if unknown:
-            raise InputError(f"'points' names unknown parameters {unknown}; parameters: "
-                             f"{[p.name for p in params]}")
+            raise InputError(
+                f"'points' names unknown parameters {unknown}; parameters: "
+                f"{[p.name for p in params]}"
+            )
         per = {p.name: points.get(p.name, 3) for p in params}
     else:
         per = dict.fromkeys((p.name for p in params), points)
@@ -313,8 +321,12 @@ def monte_carlo(parameters: Sequence[Parameter], n: int, seed: int) -> Design:
     n = v.integer_at_least("n", n, 1)
     rng = np.random.default_rng(_seed(seed))
     columns = [p.from_unit(rng.random(n)) for p in params]
-    return Design("monte_carlo", params, _cases([p.name for p in params],
-                                                list(zip(*columns, strict=True))), int(seed))
+    return Design(
+        "monte_carlo",
+        params,
+        _cases([p.name for p in params], list(zip(*columns, strict=True))),
+        int(seed),
+    )
 
 
 def latin_hypercube(parameters: Sequence[Parameter], n: int, seed: int) -> Design:
@@ -331,8 +343,12 @@ def latin_hypercube(parameters: Sequence[Parameter], n: int, seed: int) -> Desig
         strata = rng.permutation(n)
         u = (strata + rng.random(n)) / n
         columns.append(p.from_unit(u))
-    return Design("latin_hypercube", params, _cases([p.name for p in params],
-                                                    list(zip(*columns, strict=True))), int(seed))
+    return Design(
+        "latin_hypercube",
+        params,
+        _cases([p.name for p in params], list(zip(*columns, strict=True))),
+        int(seed),
+    )
 
 
 __all__ = ["KINDS", "Case", "Design", "Parameter", "grid", "latin_hypercube", "monte_carlo"]

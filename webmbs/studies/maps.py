@@ -46,8 +46,15 @@ def _file_name(x: str, y: str, metric: str) -> str:
     return f"{safe}.png"
 
 
-def stability_map(table: StudyTable, x: str, y: str, path: str | Path, *,
-                  metric: str = "stable", title: str | None = None) -> Path:
+def stability_map(
+    table: StudyTable,
+    x: str,
+    y: str,
+    path: str | Path,
+    *,
+    metric: str = "stable",
+    title: str | None = None,
+) -> Path:
     """Map ``metric`` over parameters ``x`` and ``y`` (module notes); returns the path."""
     from webmbs.plotting import plt, save_figure  # matplotlib only when plotting
 
@@ -68,18 +75,35 @@ def stability_map(table: StudyTable, x: str, y: str, path: str | Path, *,
         mean = np.array([np.mean(points[k]) for k in keys])
         pts = np.array(keys)
         if verdict:
-            sc = ax.scatter(pts[:, 0], pts[:, 1], c=mean, cmap="RdYlGn", vmin=0.0, vmax=1.0,
-                            s=60, edgecolors="k", linewidths=0.4)
+            sc = ax.scatter(
+                pts[:, 0],
+                pts[:, 1],
+                c=mean,
+                cmap="RdYlGn",
+                vmin=0.0,
+                vmax=1.0,
+                s=60,
+                edgecolors="k",
+                linewidths=0.4,
+            )
             label = f"fraction {metric}"
         else:
-            sc = ax.scatter(pts[:, 0], pts[:, 1], c=mean, cmap="viridis", s=60,
-                            edgecolors="k", linewidths=0.4)
+            sc = ax.scatter(
+                pts[:, 0], pts[:, 1], c=mean, cmap="viridis", s=60, edgecolors="k", linewidths=0.4
+            )
             unit = table.metrics[metric].unit
             label = f"{metric} [{unit}]" if unit else metric
         fig.colorbar(sc, ax=ax, label=label)
     if (~ok).any():
-        ax.scatter(xs[~ok], ys[~ok], marker="x", c="k", s=50, linewidths=1.5,
-                   label=f"failed ({int((~ok).sum())})")
+        ax.scatter(
+            xs[~ok],
+            ys[~ok],
+            marker="x",
+            c="k",
+            s=50,
+            linewidths=1.5,
+            label=f"failed ({int((~ok).sum())})",
+        )
         ax.legend(fontsize=8, loc="best")
     for axis, p in (("x", px), ("y", py)):
         if p.log:
@@ -91,14 +115,22 @@ def stability_map(table: StudyTable, x: str, y: str, path: str | Path, *,
     ax.set_xlabel(px.header)
     ax.set_ylabel(py.header)
     ax.grid(alpha=0.3)
-    ax.set_title(title or f"{metric}: {py.name} against {px.name} ({len(table.ok)} ok, "
-                 f"{len(table.failed)} failed)", fontsize=10)
+    ax.set_title(
+        title
+        or f"{metric}: {py.name} against {px.name} ({len(table.ok)} ok, "
+        f"{len(table.failed)} failed)",
+        fontsize=10,
+    )
     return save_figure(fig, path)
 
 
-def stability_maps(table: StudyTable, out_dir: str | Path, *,
-                   pairs: Sequence[Sequence[str]] | None = None,
-                   metric: str = "stable") -> list[Path]:
+def stability_maps(
+    table: StudyTable,
+    out_dir: str | Path,
+    *,
+    pairs: Sequence[Sequence[str]] | None = None,
+    metric: str = "stable",
+) -> list[Path]:
     """One :func:`stability_map` per pair (default every pair of parameters), written to
     ``out_dir/map_<metric>_<y>_vs_<x>.png``; returns the paths."""
     if not isinstance(table, StudyTable):

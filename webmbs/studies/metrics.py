@@ -116,8 +116,7 @@ def check_metrics(returned: Any, declared: Mapping[str, Metric]) -> dict[str, Me
             out[name] = math.nan
         else:
             raise InputError(
-                f"metric {name!r} must be a number or a bool (got {type(value).__name__} "
-                f"{value!r})"
+                f"metric {name!r} must be a number or a bool (got {type(value).__name__} {value!r})"
             )
     if declared:
         unknown = sorted(set(out) - set(declared))

@@ -13,8 +13,9 @@ from typing import TextIO
 class ProgressBar:
     """Cases done, failed and remaining, for ``total`` cases."""
 
-    def __init__(self, total: int, *, enabled: bool = True, stream: TextIO | None = None,
-                 width: int = 24) -> None:
+    def __init__(
+        self, total: int, *, enabled: bool = True, stream: TextIO | None = None, width: int = 24
+    ) -> None:
         self.total = total
         self.enabled = enabled
         self.stream = sys.stderr if stream is None else stream

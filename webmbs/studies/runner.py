@@ -76,8 +76,16 @@ def evaluate_case(
     except Exception as exc:  # a failing case is a result of the study, not its end
         status, error, trace = "failed", f"{type(exc).__name__}: {exc}", _traceback.format_exc()
     return CaseRecord(
-        case_id, index, values, status, metrics, seed, error, trace,
-        time.perf_counter() - start, _worker_name(),
+        case_id,
+        index,
+        values,
+        status,
+        metrics,
+        seed,
+        error,
+        trace,
+        time.perf_counter() - start,
+        _worker_name(),
     )
 
 
@@ -208,8 +216,21 @@ def run_study(
 
     count()
     if pending:
-        _run_pending(fn, design, pending, fixed, seeded, declared, fingerprint, scheduler,
-                     n_workers, records, cases_dir, lambda: table().write(out), count)
+        _run_pending(
+            fn,
+            design,
+            pending,
+            fixed,
+            seeded,
+            declared,
+            fingerprint,
+            scheduler,
+            n_workers,
+            records,
+            cases_dir,
+            lambda: table().write(out),
+            count,
+        )
     bar.close()
     final = table()
     final.write(out)
@@ -240,8 +261,16 @@ def _run_pending(
         for case in pending:
             seed = design.case_seed(case.index) if seeded else None
             future = client.submit(
-                evaluate_case, fn, case.case_id, case.index, dict(case.values), fixed, seed,
-                declared, key=f"webmbs-study-{fingerprint}-{case.case_id}", pure=False,
+                evaluate_case,
+                fn,
+                case.case_id,
+                case.index,
+                dict(case.values),
+                fixed,
+                seed,
+                declared,
+                key=f"webmbs-study-{fingerprint}-{case.case_id}",
+                pure=False,
                 retries=0,
             )
             futures[future] = (case, seed)
@@ -252,8 +281,16 @@ def _run_pending(
                 record = future.result()
             except Exception as exc:  # the worker died (KilledWorker) or could not unpickle
                 record = CaseRecord(
-                    case.case_id, case.index, case.values, "failed", {}, seed,
-                    f"{type(exc).__name__}: {exc}", _traceback.format_exc(), 0.0, "",
+                    case.case_id,
+                    case.index,
+                    case.values,
+                    "failed",
+                    {},
+                    seed,
+                    f"{type(exc).__name__}: {exc}",
+                    _traceback.format_exc(),
+                    0.0,
+                    "",
                 )
             record.write(cases_dir)
             records[record.case_id] = record

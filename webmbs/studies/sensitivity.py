@@ -66,8 +66,10 @@ class Sensitivity:
         for c in self.correlations:
             if c.parameter == parameter and c.metric == metric:
                 return c.rho
-        raise InputError(f"no correlation of {metric!r} against {parameter!r}; parameters: "
-                         f"{list(self.parameters)}, metrics: {list(self.metrics)}")
+        raise InputError(
+            f"no correlation of {metric!r} against {parameter!r}; parameters: "
+            f"{list(self.parameters)}, metrics: {list(self.metrics)}"
+        )
 
     def to_markdown(self) -> str:
         """The correlation matrix (parameters down, metrics across) and the bin table."""
@@ -87,10 +89,15 @@ class Sensitivity:
             ]
             for b in self.fractions:
                 unit = f" {b.unit}" if b.unit else ""
-                span = f"{b.low:.4g}{unit}" if b.low == b.high else (
-                    f"{b.low:.4g} - {b.high:.4g}{unit}")
-                lines.append(f"| {b.parameter} | {span} | {b.cases} | {b.failed} | "
-                             f"{_fmt(b.fraction, '.0%')} |")
+                span = (
+                    f"{b.low:.4g}{unit}"
+                    if b.low == b.high
+                    else (f"{b.low:.4g} - {b.high:.4g}{unit}")
+                )
+                lines.append(
+                    f"| {b.parameter} | {span} | {b.cases} | {b.failed} | "
+                    f"{_fmt(b.fraction, '.0%')} |"
+                )
         return "\n".join(lines) + "\n"
 
     def correlations_csv(self) -> str:
@@ -106,8 +113,9 @@ class Sensitivity:
         """``parameter, unit, low, high, cases, failed, fraction`` rows."""
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
-        writer.writerow(["parameter", "unit", "low", "high", "cases", "failed",
-                         f"{self.verdict}_fraction"])
+        writer.writerow(
+            ["parameter", "unit", "low", "high", "cases", "failed", f"{self.verdict}_fraction"]
+        )
         for b in self.fractions:
             writer.writerow([b.parameter, b.unit, b.low, b.high, b.cases, b.failed, b.fraction])
         return buffer.getvalue()
@@ -140,8 +148,7 @@ def _bins(x: np.ndarray, bins: int) -> list[tuple[float, float, np.ndarray]]:
     return out
 
 
-def sensitivity(table: StudyTable, *, verdict: str | None = "stable", bins: int = 4
-                ) -> Sensitivity:
+def sensitivity(table: StudyTable, *, verdict: str | None = "stable", bins: int = 4) -> Sensitivity:
     """Rank correlations and per-bin verdict fractions of ``table`` (module notes).
 
     Args:
@@ -172,20 +179,26 @@ def sensitivity(table: StudyTable, *, verdict: str | None = "stable", bins: int 
             for low, high, inside in _bins(x, bins):
                 good = inside & ok & np.isfinite(flag)
                 frac = float(flag[good].mean()) if good.any() else math.nan
-                fractions.append(BinFraction(p.name, p.unit, low, high, int(good.sum()),
-                                             int((inside & ~ok).sum()), frac))
+                fractions.append(
+                    BinFraction(
+                        p.name, p.unit, low, high, int(good.sum()), int((inside & ~ok).sum()), frac
+                    )
+                )
     return Sensitivity(tuple(correlations), tuple(fractions), verdict, params, metrics)
 
 
-def write_sensitivity(table: StudyTable, out_dir: str | Path, *, verdict: str | None = "stable",
-                      bins: int = 4) -> dict[str, Path]:
+def write_sensitivity(
+    table: StudyTable, out_dir: str | Path, *, verdict: str | None = "stable", bins: int = 4
+) -> dict[str, Path]:
     """Write ``sensitivity.md``, ``sensitivity.csv`` (correlations) and, with a verdict,
     ``stable_fraction.csv`` into ``out_dir`` atomically; returns their paths by kind."""
     result = sensitivity(table, verdict=verdict, bins=bins)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    texts = {"markdown": ("sensitivity.md", "# Sensitivity\n\n" + result.to_markdown()),
-             "correlations": ("sensitivity.csv", result.correlations_csv())}
+    texts = {
+        "markdown": ("sensitivity.md", "# Sensitivity\n\n" + result.to_markdown()),
+        "correlations": ("sensitivity.csv", result.correlations_csv()),
+    }
     if result.verdict is not None:
         texts["fractions"] = (f"{result.verdict}_fraction.csv", result.fractions_csv())
     paths = {}

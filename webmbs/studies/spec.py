@@ -64,8 +64,18 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
-TOP_KEYS = ("case", "out", "scheduler", "workers", "description", "design", "parameters",
-            "fixed", "maps", "quick")
+TOP_KEYS = (
+    "case",
+    "out",
+    "scheduler",
+    "workers",
+    "description",
+    "design",
+    "parameters",
+    "fixed",
+    "maps",
+    "quick",
+)
 DESIGN_KEYS = ("kind", "n", "seed", "points")
 PARAMETER_KEYS = ("unit", "low", "high", "values", "log")
 MAPS_KEYS = ("pairs", "metric", "verdict", "bins")
@@ -144,8 +154,9 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     try:
         data = path.read_bytes()
     except OSError as exc:
-        raise InputError(f"cannot read the study spec {str(path)!r}: {exc.strerror or exc}"
-                         ) from exc
+        raise InputError(
+            f"cannot read the study spec {str(path)!r}: {exc.strerror or exc}"
+        ) from exc
     try:
         return tomllib.loads(data.decode("utf-8"))
     except UnicodeDecodeError as exc:
@@ -157,8 +168,10 @@ def read_toml(path: str | Path) -> dict[str, Any]:
 def _resolve_case(target: Any, spec_dir: Path) -> tuple[str, Callable[..., Any]]:
     target = _typed("case", target, (str,), "'file.py:function' or 'package.module:function'")
     if target.count(":") != 1:
-        raise InputError(f"'case' must look like 'file.py:function' or "
-                         f"'package.module:function' (got {target!r})")
+        raise InputError(
+            f"'case' must look like 'file.py:function' or "
+            f"'package.module:function' (got {target!r})"
+        )
     where, name = target.split(":")
     if not where.endswith(".py"):
         from webmbs.loading import resolve_callable
@@ -170,8 +183,9 @@ def _resolve_case(target: Any, spec_dir: Path) -> tuple[str, Callable[..., Any]]
             fn = CaseFunction(f"{path}:{name}")
             fn.function  # noqa: B018 - import now, so a bad name fails here, not on a worker
             return target, fn
-    raise InputError(f"'case' names no readable file: looked for "
-                     f"{[str(p) for p in candidates]} (got {target!r})")
+    raise InputError(
+        f"'case' names no readable file: looked for {[str(p) for p in candidates]} (got {target!r})"
+    )
 
 
 def _parameters(raw: Any) -> list[Parameter]:
@@ -278,8 +292,22 @@ def load_spec(path: str | Path, *, quick: bool = False) -> StudySpec:
     if workers is not None:
         workers = _int("workers", workers, 1)
     description = _typed("description", raw.get("description", ""), (str,), "a string")
-    return StudySpec(path, case, fn, design, fixed, out, scheduler, workers, pair_list,
-                     metric, verdict, bins, description, quick)
+    return StudySpec(
+        path,
+        case,
+        fn,
+        design,
+        fixed,
+        out,
+        scheduler,
+        workers,
+        pair_list,
+        metric,
+        verdict,
+        bins,
+        description,
+        quick,
+    )
 
 
 __all__ = ["StudySpec", "load_spec", "read_toml"]

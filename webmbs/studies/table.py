@@ -182,15 +182,29 @@ class StudyTable:
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
         writer.writerow(
-            ["case_id", *(p.header for p in params), "status",
-             *(m.header for m in self.metrics.values()), "seed", "wall_time [s]", "worker",
-             "error"]
+            [
+                "case_id",
+                *(p.header for p in params),
+                "status",
+                *(m.header for m in self.metrics.values()),
+                "seed",
+                "wall_time [s]",
+                "worker",
+                "error",
+            ]
         )
         for r in self.records:
             writer.writerow(
-                [r.case_id, *(r.parameters[p.name] for p in params), r.status,
-                 *(_cell(r.metrics.get(m)) for m in self.metrics), "" if r.seed is None
-                 else r.seed, f"{r.wall_time:.3f}", r.worker, r.error]
+                [
+                    r.case_id,
+                    *(r.parameters[p.name] for p in params),
+                    r.status,
+                    *(_cell(r.metrics.get(m)) for m in self.metrics),
+                    "" if r.seed is None else r.seed,
+                    f"{r.wall_time:.3f}",
+                    r.worker,
+                    r.error,
+                ]
             )
         return buffer.getvalue()
 
@@ -233,8 +247,13 @@ class StudyTable:
         design = Design.from_json(header["design"])
         records = load_records(out / "cases", design)
         metrics = {n: Metric(n, m["unit"], m["description"]) for n, m in header["metrics"].items()}
-        return cls(design, tuple(records.values()), metrics, header["case_function"],
-                   header.get("fixed", {}))
+        return cls(
+            design,
+            tuple(records.values()),
+            metrics,
+            header["case_function"],
+            header.get("fixed", {}),
+        )
 
 
 def _cell(value: Any) -> Any:
@@ -259,9 +278,7 @@ def study_fingerprint(design: Design, case_function: str, fixed: Mapping[str, An
     arguments (a hash, so a restart can tell it is resuming the same study)."""
     import hashlib
 
-    text = json.dumps(
-        [design.fingerprint(), case_function, _jsonable(dict(fixed))], sort_keys=True
-    )
+    text = json.dumps([design.fingerprint(), case_function, _jsonable(dict(fixed))], sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
