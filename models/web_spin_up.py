@@ -61,10 +61,12 @@ def spin_up_web(p: Mapping[str, Any]) -> WebSystem:
         thread_diameter=p["thread_diameter"],
         corner_tethers=True,
     )
-    booms = max(p["boom_length"], p["hub_radius"])  # no booms: the disc alone
-    hub = RigidBody.disc_with_booms(
-        p["hub_mass"], p["hub_radius"], p["boom_mass"] if p["boom_length"] else 0.0, booms
-    )
+    if p["boom_length"] > 0.0:
+        hub = RigidBody.disc_with_booms(
+            p["hub_mass"], p["hub_radius"], p["boom_mass"], p["boom_length"]
+        )
+    else:  # the disc alone, the ties on its rim
+        hub = RigidBody.disc(p["hub_mass"], p["hub_radius"], name="hub")
     drive = MotorDrive(
         ConstantTorque(p["torque"]),
         counter_inertia=p["stator"],
@@ -85,17 +87,10 @@ def spin_up_web(p: Mapping[str, Any]) -> WebSystem:
     )
 
 
-def rigid_inertia(web: WebSystem) -> float:
-    """Hub + net about the normal at the rest shape [kg m^2]."""
-    masses = np.delete(web.node_masses(), web.mesh.hub)  # the hub node's is the body's
-    local = np.delete(np.array(web.mesh.positions), web.mesh.hub, axis=0)
-    return float(masses @ (local[:, :2] ** 2).sum(axis=1)) + web.hub.inertia[2]
-
-
 def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     """The spin-up in the orbital frame, and its run length [s]."""
     web = spin_up_web(p)
-    final_rate = p["torque"] * p["motor_time"] / rigid_inertia(web)
+    final_rate = p["torque"] * p["motor_time"] / web.spin_inertia()
     # the slack web's solver (generalised-alpha, active set), its steps sized by the
     # rate the motor's impulse gives the whole at the rest shape
     solver = web.solver("orbital", slack=True, spin_rate=final_rate, samples_per_spin=50)
@@ -113,7 +108,7 @@ def main() -> None:
     net = sim.network
     t = res.time
     impulse = p["stator"] * abs(res["stator_rate"].values[-1, 0])
-    rigid = impulse / rigid_inertia(web)
+    rigid = impulse / web.spin_inertia()
     rel = res["position"].values - res["com_position"].values[:, None, :]
     axes = web.plane_basis()
     plane = rel @ axes[:, :2]  # web-plane components

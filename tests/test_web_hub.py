@@ -145,8 +145,10 @@ def test_booms_spin_a_web_up_from_rest_and_a_rim_does_not():
     assert radius[:, corners].min() > 5.9
     impulse = stator * abs(res["stator_rate"].values[-1, 0])
     assert impulse == pytest.approx(160.0, rel=5e-3)  # 16 N m x 10 s, held per 0.01 s
+    inertia = sim.model.spin_inertia()
     offsets = net.positions - net.masses @ net.positions / net.masses.sum()
-    inertia = net.masses @ (offsets[:, :2] ** 2).sum(axis=1) + sim.network.bodies[0].inertia[2]
+    direct = net.masses @ (offsets[:, :2] ** 2).sum(axis=1) + net.bodies[0].inertia[2]
+    assert inertia == pytest.approx(direct, rel=1e-12)  # the network's start is the rest shape
     late = res.time >= 15.0
     angle = np.unwrap(np.arctan2(rel[:, corners, 1], rel[:, corners, 0]), axis=0)
     i0 = int(np.argmax(late))

@@ -73,9 +73,7 @@ def run(ctx: Context) -> list[CaseResult]:
     impulse = STATOR * abs(res["stator_rate"].values[-1, 0])
     h_err = float(np.abs(h - h[0]).max() / impulse)
 
-    # the whole's inertia about the normal at the rest shape (web axes = inertial x, y here)
-    offsets = net.positions - net.masses @ net.positions / net.masses.sum()
-    inertia = float(net.masses @ (offsets[:, :2] ** 2).sum(axis=1)) + web.hub.inertia[2]
+    inertia = web.spin_inertia()  # hub + net about the normal at the rest shape
     rigid_rate = impulse / inertia
     # the corners' mean rate over the last 10 s (about one spin)
     window = t >= t_end - 10.0
@@ -88,6 +86,7 @@ def run(ctx: Context) -> list[CaseResult]:
 
     # the net's size: its radius of gyration (nodes, hub excluded) against the rest shape's
     m = net.masses
+    offsets = net.positions - m @ net.positions / m.sum()  # web axes = inertial x, y here
     gyration = np.sqrt((m * (rel[..., :2] ** 2).sum(axis=2)).sum(axis=1) / m.sum())
     rest_gyration = float(np.sqrt(m @ (offsets[:, :2] ** 2).sum(axis=1) / m.sum()))
     smallest = float(gyration[window].min())

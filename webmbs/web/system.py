@@ -250,6 +250,17 @@ class WebSystem:
         """The web's inertial spin about its normal, spin_rate + n_orb (n . z) [rad/s]."""
         return self.spin_rate + self.orbital_rate * self.normal[2]
 
+    def spin_inertia(self) -> float:
+        """Moment of inertia about the normal through the centre of mass at the rest shape
+        [kg m^2]: the node masses (threads, corners, the hub's mass on the hub node) and a
+        rigid hub's own Izz. A web spun up from rest turns at impulse / this once it moves
+        as one body."""
+        masses = self.node_masses()
+        local = np.array(self.mesh.positions)
+        local = local - masses @ local / masses.sum()
+        own = self.hub.inertia[2] if self.rigid_hub else 0.0
+        return float(masses @ (local[:, :2] ** 2).sum(axis=1)) + own
+
     def plane_basis(self) -> np.ndarray:
         """Columns: the web's x, y, z axes in inertial components at t = 0 [-]."""
         r, vel = self.orbit.state()
