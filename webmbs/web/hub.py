@@ -122,9 +122,8 @@ def hub_network(
     """
     mesh, hub_node = system.mesh, system.mesh.hub
     at_hub = hub_threads(mesh)
-    radius = dict(
-        zip(at_hub.tolist(), anchor_radii(mesh, system.hub_radius, system.boom_length), strict=True)
-    )
+    radii = anchor_radii(mesh, system.hub_radius, system.boom_length)
+    radius = dict(zip(at_hub.tolist(), radii, strict=True))
     n = mesh.n_nodes
     keep = np.array([i for i in range(n) if i != hub_node])
     new_index = np.full(n, -1)
@@ -143,7 +142,7 @@ def hub_network(
             else:
                 ends.append(new_index[a])
         anchors[s] = ends
-    rest[at_hub] -= anchor_radii(mesh, system.hub_radius, system.boom_length)
+    rest[at_hub] -= radii
     stiffness = mesh.axial_stiffness / rest
     hub = system.hub
     body_mass = float(masses[hub_node])
