@@ -56,7 +56,6 @@ from webmbs.solver import AXIAL_STEP_FACTOR
 from webmbs.units import deg, km
 
 BASELINE = "scipy_analytic"
-_SCIPY_BASELINE_NAME = BASELINE  # for webmbs.bench_cores
 
 
 @dataclass(frozen=True)
@@ -75,7 +74,7 @@ class BenchCase:
     repeat: int | None = None  # fewer repeats than the run's for the long cases
     # compare with the floor at equal accuracy over this window (orbits, or spins for a web)
     accuracy_window: float | None = None
-    compare_threads: bool = False  # rerun with 2 Exudyn threads (_thread_comparison)
+    compare_threads: bool = False  # rerun with 2 Exudyn threads (bench_cores)
 
 
 def dumbbell() -> wm.TetherSystem:

@@ -170,8 +170,7 @@ def run_study_case(case: StudyBenchCase, repeat: int = 1) -> dict[str, Any]:
     gave the same metrics (``workers_identical``). The row holds every key of
     :func:`run_case`'s rows (``wall_s``: the ``workers``-worker study; the floor and thread
     comparisons None)."""
-    from webmbs.bench import _SCIPY_BASELINE_NAME as BASELINE
-    from webmbs.bench import _rss_mb, _scipy_baseline
+    from webmbs.bench import BASELINE, _rss_mb, _scipy_baseline
     from webmbs.web.study import explicit_solver
 
     web, model = _study_model(case)
