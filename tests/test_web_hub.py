@@ -166,7 +166,13 @@ def test_booms_spin_a_web_up_from_rest_and_a_rim_does_not():
 def test_boom_input_errors_name_the_argument():
     mesh = square_web(10.0, 4, material="dyneema", thread_diameter=1e-3, corner_tethers=True)
     orbit = wm.Orbit.circular(altitude=500 * km)
-    base = {"spin_rate": 0.0, "corner_masses": 1.0, "hub": HUB, "hub_radius": 0.5}
+    base = {
+        "spin_rate": 0.0,
+        "corner_masses": 1.0,
+        "hub": HUB,
+        "hub_radius": 0.5,
+        "pretension": False,
+    }
     for kwargs, message in [
         ({"boom_length": 6.5, "hub": None, "hub_radius": 0.0, "hub_mass": 5.0}, "needs a rigid"),
         ({"boom_length": 0.3}, "'boom_length' must be longer than 'hub_radius'"),
@@ -175,10 +181,12 @@ def test_boom_input_errors_name_the_argument():
     ]:
         with pytest.raises(wm.InputError, match=message):
             WebSystem(orbit, mesh, **{**base, **kwargs})
+    with pytest.raises(wm.InputError, match="give pretension=False"):
+        WebSystem(orbit, mesh, **{**base, "boom_length": 6.5, "pretension": True})
     plain = square_web(10.0, 4, material="dyneema", thread_diameter=1e-3)
     with pytest.raises(wm.InputError, match="needs threads from the hub node to the corners"):
         WebSystem(orbit, plain, **{**base, "boom_length": 6.5})
-    web = WebSystem(orbit, mesh, **{**base, "boom_length": 6.5, "pretension": False})
+    web = WebSystem(orbit, mesh, **{**base, "boom_length": 6.5})
     with pytest.raises(wm.InputError, match="give 'spin_rate', the rate"):
         web.solver("orbital")
     net = web.network()

@@ -202,6 +202,11 @@ class WebSystem:
         )
         if not isinstance(self.pretension, bool):
             raise InputError(f"'pretension' must be True or False (got {self.pretension!r})")
+        if self.pretension and self.spin_rate == 0.0:
+            raise InputError(
+                "a web at rest (spin_rate=0) has no centrifugal pretension to start from: give "
+                "pretension=False to start at the mesh's rest shape (got pretension=True)"
+            )
         masses = self.node_masses()
         if not np.all(masses > 0.0):
             k = int(np.argmin(masses))
