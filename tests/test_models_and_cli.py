@@ -85,3 +85,21 @@ def test_bench_json_contract(tmp_path):
     assert rows[0]["steps"] > 0 and rows[0]["wall_s"] > 0
     # a dumbbell is point masses: the compiled floor applies and costs less per step
     assert rows[0]["nodes"] == 2 and rows[0]["step_ratio_vs_floor"] > 1
+
+
+def test_readme_demo_command_writes_its_outputs(tmp_path):
+    """The README's first command, ``webmbs demo --out DIR``: exit 0 (the comparison with
+    the planar Lagrangian passed), the report, the plots, the results and the ParaView
+    series."""
+    out = tmp_path / "demo"
+    proc = subprocess.run(
+        [sys.executable, "-m", "webmbs", "demo", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    report = (out / "report.md").read_text()
+    assert "**pass**" in report
+    assert {"psi.png", "tension.png", "dumbbell.npz"} <= {p.name for p in out.iterdir()}
+    assert (out / "vtk" / "dumbbell.pvd").exists()
