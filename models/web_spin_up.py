@@ -107,7 +107,7 @@ def main() -> None:
     res = sim.run(duration=duration)
     net = sim.network
     t = res.time
-    impulse = p["stator"] * abs(res["stator_rate"].values[-1, 0])
+    _, impulse = web.motor_momentum(res)
     rigid = impulse / web.spin_inertia()
     rel = res["position"].values - res["com_position"].values[:, None, :]
     axes = web.plane_basis()

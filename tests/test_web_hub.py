@@ -89,8 +89,10 @@ def test_motor_spins_the_web_up_and_conserves_angular_momentum():
     solver = wm.SolverSettings(method="RK44", step=2e-4, output_interval=1.0)
     sim = wm.Simulation(web, frame="inertial", solver=solver)
     res = sim.run(duration=30.0)
-    h = res["spin_angular_momentum"].values[:, 2] + stator * res["stator_rate"].values[:, 0]
-    transferred = stator * abs(res["stator_rate"].values[-1, 0])
+    h, transferred = web.motor_momentum(res)
+    assert h[0] == pytest.approx(
+        res["spin_angular_momentum"].values[0, 2] + stator * res["stator_rate"].values[0, 0]
+    )  # the web's normal is inertial z here
     assert transferred == pytest.approx(torque * res.time[-1], rel=1e-9)
     assert np.abs(h - h[0]).max() < 1e-6 * transferred
     # the web itself (nodes) takes the momentum, not just the hub: I_web dw ~ tau t
@@ -124,26 +126,26 @@ def _boom_spin_up(boom_length):
     from pathlib import Path
 
     sys.path.insert(0, str(Path(__file__).parents[1] / "validation"))
-    from web_spin_up import STATOR, boom_web
+    from web_spin_up import boom_web
 
     web = boom_web(16.0, 10.0, boom_length=boom_length)
     solver = web.solver("orbital", slack=True, spin_rate=0.6, steps_per_spin=500)
     sim = wm.Simulation(web, frame="orbital", solver=solver)
-    return sim, sim.run(duration=20.0), STATOR
+    return sim, sim.run(duration=20.0)
 
 
 def test_booms_spin_a_web_up_from_rest_and_a_rim_does_not():
     """From rest the motor spins the net up through booms: it stays at its size and turns
     at impulse / inertia; tied to the 0.5 m rim instead, the same net is pulled onto the hub
     (README: the tension that turns a corner pulls it inward R / r times harder)."""
-    sim, res, stator = _boom_spin_up(6.5)
+    sim, res = _boom_spin_up(6.5)
     net = sim.network
     rel = res["position"].values - res["com_position"].values[:, None, :]
     radius = np.linalg.norm(rel[..., :2], axis=2)
     corners = [net.node_names.index(f"corner {k}") for k in range(4)]
     # the corners hang on 0.57 m ties from the 6.5 m boom tips: never inside 5.9 m
     assert radius[:, corners].min() > 5.9
-    impulse = stator * abs(res["stator_rate"].values[-1, 0])
+    _, impulse = sim.model.motor_momentum(res)
     assert impulse == pytest.approx(160.0, rel=5e-3)  # 16 N m x 10 s, held per 0.01 s
     inertia = sim.model.spin_inertia()
     offsets = net.positions - net.masses @ net.positions / net.masses.sum()
@@ -157,7 +159,7 @@ def test_booms_spin_a_web_up_from_rest_and_a_rim_does_not():
     # the validation case coasts 30 s and meets 2e-3
     assert rate == pytest.approx(impulse / inertia, rel=5e-2)
 
-    _, rim, _ = _boom_spin_up(0.0)
+    _, rim = _boom_spin_up(0.0)
     rim_rel = rim["position"].values - rim["com_position"].values[:, None, :]
     # measured: a node passes within 0.13 m of the centre, corners end 1-2.3 m in
     assert np.linalg.norm(rim_rel[..., :2], axis=2).min() < 1.0
@@ -189,6 +191,8 @@ def test_boom_input_errors_name_the_argument():
     web = WebSystem(orbit, mesh, **{**base, "boom_length": 6.5})
     with pytest.raises(wm.InputError, match="give 'spin_rate', the rate"):
         web.solver("orbital")
+    with pytest.raises(wm.InputError, match="'motor_momentum' needs a web with a hub 'motor'"):
+        web.motor_momentum(None)
     net = web.network()
     tips = np.linalg.norm(net.attachments, axis=1)
     assert sorted(np.round(tips, 12)) == [0.5] * 4 + [6.5] * 4  # 4 grid threads, 4 ties

@@ -69,8 +69,7 @@ def run(ctx: Context) -> list[CaseResult]:
     sim = wm.Simulation(web, frame="inertial", solver=solver)
     res = sim.run(duration=t_end)
     t = res.time
-    h = res["spin_angular_momentum"].values[:, 2] + STATOR * res["stator_rate"].values[:, 0]
-    impulse = STATOR * abs(res["stator_rate"].values[-1, 0])
+    h, impulse = web.motor_momentum(res)
     h_err = float(np.abs(h - h[0]).max() / impulse)
 
     inertia = web.spin_inertia()  # hub + net about the normal at the rest shape

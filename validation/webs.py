@@ -679,8 +679,7 @@ def _hub_spin_up(ctx: Context) -> CaseResult:
     res = wm.Simulation(web, frame="inertial", solver=solver).run(
         duration=10.0 if ctx.quick else 30.0
     )
-    h = res["spin_angular_momentum"].values[:, 2] + stator * res["stator_rate"].values[:, 0]
-    transferred = stator * abs(res["stator_rate"].values[-1, 0])
+    h, transferred = web.motor_momentum(res)
     net_h = res["spin_angular_momentum"].values[:, 2] - res["body_spin_momentum"].values[:, 0, 2]
     err = float(np.abs(h - h[0]).max() / transferred)
     share = (net_h[-1] - net_h[0]) / transferred

@@ -266,6 +266,17 @@ class WebSystem:
         own = self.hub.inertia[2] if self.rigid_hub else 0.0
         return float(masses @ (local[:, :2] ** 2).sum(axis=1)) + own
 
+    def motor_momentum(self, results: Any) -> tuple[np.ndarray, float]:
+        """From a run with a hub motor: the angular momentum about the web's normal of hub,
+        net and robots plus the motor's stator, I_s w_s, at every sample [kg m^2/s]
+        (constant: the motor's torque is internal), and the impulse the motor has given,
+        I_s |w_s| at the end [N m s]."""
+        if self.motor is None:
+            raise InputError("'motor_momentum' needs a web with a hub 'motor' (got motor=None)")
+        stator = self.motor.counter_inertia * results["stator_rate"].values[:, 0]
+        normal = self.plane_basis()[:, 2]
+        return results["spin_angular_momentum"].values @ normal + stator, float(abs(stator[-1]))
+
     def plane_basis(self) -> np.ndarray:
         """Columns: the web's x, y, z axes in inertial components at t = 0 [-]."""
         r, vel = self.orbit.state()
