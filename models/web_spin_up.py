@@ -105,15 +105,12 @@ def main() -> None:
     sim, duration = build(p)
     web = sim.model
     res = sim.run(duration=duration)
-    net = sim.network
     t = res.time
     _, impulse = web.motor_momentum(res)
     rigid = impulse / web.spin_inertia()
-    rel = res["position"].values - res["com_position"].values[:, None, :]
-    axes = web.plane_basis()
-    plane = rel @ axes[:, :2]  # web-plane components
-    corners = [net.node_names.index(f"corner {k}") for k in range(4)]
-    angle = np.unwrap(np.arctan2(plane[:, corners, 1], plane[:, corners, 0]), axis=0)
+    plane = web.plane_offsets(res)  # [m], web-plane components about the centre of mass
+    corners = list(web.robot_nodes(tuple(web.mesh.corners)))
+    angle = web.spin_angles(res, corners)
     corner_rate = np.gradient(angle.mean(axis=1), t)
     hub_rate = res["body_spin_rate"].values[:, 0]
     slack = (res["tension"].values <= 0.0).mean(axis=1)
@@ -147,8 +144,9 @@ def main() -> None:
     )
     figures = write_standard_figures(res, args.out / "web_spin_up_figures", "web spin-up:")
     # the final web in its own axes about the centre of mass, the hub node at the body
-    hub_at = (res["body_position"].values[-1, 0] - res["com_position"].values[-1]) @ axes
-    final = np.insert(rel[-1] @ axes, web.mesh.hub, hub_at, axis=0)
+    axes, com = web.plane_basis(), res["com_position"].values[-1]
+    hub_at = (res["body_position"].values[-1, 0] - com) @ axes
+    final = np.insert((res["position"].values[-1] - com) @ axes, web.mesh.hub, hub_at, axis=0)
     ply = to_trimesh(web.mesh, final).export(file_type="ply")
     atomic_write(args.out / "web_spin_up.ply", lambda fh: fh.write(ply))
     res.save(args.out / "web_spin_up.npz")

@@ -152,7 +152,9 @@ def test_booms_spin_a_web_up_from_rest_and_a_rim_does_not():
     direct = net.masses @ (offsets[:, :2] ** 2).sum(axis=1) + net.bodies[0].inertia[2]
     assert inertia == pytest.approx(direct, rel=1e-12)  # the network's start is the rest shape
     late = res.time >= 15.0
-    angle = np.unwrap(np.arctan2(rel[:, corners, 1], rel[:, corners, 0]), axis=0)
+    angle = sim.model.spin_angles(res)  # the corners' (web axes = inertial x, y here)
+    raw = np.unwrap(np.arctan2(rel[:, corners, 1], rel[:, corners, 0]), axis=0)
+    assert np.allclose(angle, raw, rtol=0.0, atol=1e-12)
     i0 = int(np.argmax(late))
     rate = (angle[-1] - angle[i0]).mean() / (res.time[-1] - res.time[i0])
     # 5 s after a hard stop the net still sloshes against the hub (+-5 % in rate);

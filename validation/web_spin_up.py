@@ -76,9 +76,8 @@ def run(ctx: Context) -> list[CaseResult]:
     rigid_rate = impulse / inertia
     # the corners' mean rate over the last 10 s (about one spin)
     window = t >= t_end - 10.0
-    rel = res["position"].values - res["com_position"].values[:, None, :]
-    corners = [net.node_names.index(f"corner {k}") for k in range(4)]
-    angle = np.unwrap(np.arctan2(rel[:, corners, 1], rel[:, corners, 0]), axis=0)
+    rel = web.plane_offsets(res)
+    angle = web.spin_angles(res)
     i0 = int(np.argmax(window))
     rates = (angle[-1] - angle[i0]) / (t[-1] - t[i0])
     rate = float(rates.mean())
@@ -86,7 +85,7 @@ def run(ctx: Context) -> list[CaseResult]:
     # the net's size: its radius of gyration (nodes, hub excluded) against the rest shape's
     m = net.masses
     offsets = net.positions - m @ net.positions / m.sum()  # web axes = inertial x, y here
-    gyration = np.sqrt((m * (rel[..., :2] ** 2).sum(axis=2)).sum(axis=1) / m.sum())
+    gyration = np.sqrt((m * (rel**2).sum(axis=2)).sum(axis=1) / m.sum())
     rest_gyration = float(np.sqrt(m @ (offsets[:, :2] ** 2).sum(axis=1) / m.sum()))
     smallest = float(gyration[window].min())
     slack = (res["tension"].values[window] <= 0.0).mean()

@@ -277,6 +277,21 @@ class WebSystem:
         normal = self.plane_basis()[:, 2]
         return results["spin_angular_momentum"].values @ normal + stator, float(abs(stator[-1]))
 
+    def plane_offsets(self, results: Any) -> np.ndarray:
+        """Every network node's position relative to the centre of mass in the web's x and
+        y axes at t = 0 (:meth:`plane_basis`) [m], shape (time, node, 2)."""
+        rel = results["position"].values - results["com_position"].values[:, None, :]
+        return rel @ self.plane_basis()[:, :2]
+
+    def spin_angles(self, results: Any, nodes: Any = None) -> np.ndarray:
+        """Unwrapped angle of network ``nodes`` (default: the corners) about the centre of
+        mass in the web's plane [rad], shape (time, node): their slope is the rate they
+        turn at."""
+        if nodes is None:
+            nodes = self.robot_nodes(tuple(self.mesh.corners))
+        plane = self.plane_offsets(results)[:, list(nodes)]
+        return np.unwrap(np.arctan2(plane[..., 1], plane[..., 0]), axis=0)
+
     def plane_basis(self) -> np.ndarray:
         """Columns: the web's x, y, z axes in inertial components at t = 0 [-]."""
         r, vel = self.orbit.state()
