@@ -189,12 +189,12 @@ def test_equal_accuracy_ratio_picks_an_as_accurate_floor_step():
     """The bench's ratio_vs_floor on the 20-node chain over 0.01 orbit: the floor step it
     keeps is one of the factors tried, is stable and is at least as accurate as webmbs's
     generalised-alpha against the quarter-step reference; the ratio is wall over wall."""
-    from webmbs import bench
+    from webmbs import bench, bench_floor
 
     sim = wm.Simulation(bench.chain20(), frame="orbital")
-    out = bench._equal_accuracy(sim, 0.01 * sim.orbit_period, wall_per_orbit=1.0)
+    out = bench_floor.equal_accuracy(sim, 0.01 * sim.orbit_period, wall_per_orbit=1.0)
     omega = sim.network.highest_axial_frequency()
     assert out["floor_error_m"] <= out["webmbs_error_m"]
-    assert min(bench.FLOOR_STEP_FACTORS) / omega * 0.999 <= out["floor_step_s"]
-    assert out["floor_step_s"] <= max(bench.FLOOR_STEP_FACTORS) / omega * 1.001
+    assert min(bench_floor.FLOOR_STEP_FACTORS) / omega * 0.999 <= out["floor_step_s"]
+    assert out["floor_step_s"] <= max(bench_floor.FLOOR_STEP_FACTORS) / omega * 1.001
     assert out["ratio_vs_floor"] == pytest.approx(1.0 / out["floor_wall_per_orbit_s"])
