@@ -193,3 +193,53 @@ def test_overloaded_segment_breaks_and_carries_no_load(orbit):
     intact = wm.Simulation(system, frame="inertial", break_overloaded=False).run(duration=300.0)
     assert "cut_times_s" in intact.metadata and not intact.metadata["cut_times_s"]
     assert intact["tension"].values[-1, 0] > 2.0
+
+
+def _small_web(n_robots: int = 0):
+    from webmbs.bench import _web
+
+    return _web(4, n_robots)
+
+
+@pytest.mark.parametrize(("explicit", "n_robots"), [(True, 0), (False, 2)])
+def test_release_frees_the_exudyn_system(explicit, n_robots):
+    """After ``release`` the system holds no items and nothing but the caller refers to
+    ``mbs``: the symbolic law (explicit) and the post-Newton active set and robots' pre-step
+    (implicit) no longer tie it in a cycle through C++, which leaked every run's model."""
+    import sys
+
+    web = _small_web(n_robots)
+    solver = web.solver("orbital", slack=True, explicit=explicit)
+    sim = wm.Simulation(web, frame="orbital", solver=solver)
+    built = engine.build(sim.network, sim.frame, thread_law=solver.engine_thread_law)
+    engine.integrate(built, solver, 5 * solver.step)
+    mbs = built.mbs
+    assert mbs.systemData.NumberOfObjects() > 0
+    built.release()
+    built.release()  # twice is harmless
+    assert mbs.systemData.NumberOfObjects() == 0
+    assert built.mbs is None and built.active_set is None
+    del built
+    import gc
+
+    gc.collect()
+    # getrefcount counts its own argument: 2 means only the local name is left
+    assert sys.getrefcount(mbs) == 2
+
+
+def test_simulation_run_releases_its_system(monkeypatch):
+    """``Simulation.run`` frees its Exudyn system once the results are read."""
+    seen = []
+    build = engine.build
+
+    def spy(*args, **kwargs):
+        seen.append(build(*args, **kwargs))
+        return seen[-1]
+
+    monkeypatch.setattr(engine, "build", spy)
+    web = _small_web()
+    res = wm.Simulation(web, frame="orbital", solver=web.solver("orbital")).run(
+        3 * web.solver("orbital").step
+    )
+    assert res.complete
+    assert len(seen) == 1 and seen[0].mbs is None

@@ -177,6 +177,7 @@ def webmbs_costs(side: int, steps: int):
                 sim.network, sim.frame, tension_only=tension_only, thread_law="symbolic"
             )
             traj = engine.integrate(built, sim.solver, steps * solver.step)
+            built.release()
             yield f"webmbs {frame}, {law}", 1e6 * traj.wall_time / traj.steps
 
 

@@ -23,6 +23,7 @@ for name, model in (("stiff_tether", bench.stiff_tether()), ("web_400", bench.we
     sim = wm.Simulation(model, frame="orbital", solver=settings)
     built = engine.build(sim.network, sim.frame, thread_law="symbolic")
     traj = engine.integrate(built, settings, N_STEPS * settings.step)
+    built.release()
     us_exudyn = 1e6 * traj.wall_time / traj.steps
     us_floor = floor_cost_per_step(FloorModel.from_simulation(sim), settings.step, N_STEPS)
     print(

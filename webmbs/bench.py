@@ -368,6 +368,7 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
         )
         build_s = time.perf_counter() - t0
         traj = engine.integrate(built, sim.solver, duration)
+        built.release()
         if traj.status != "complete":
             raise wm.SimulationError(f"benchmark {case.name} {traj.status}")
         if best is None or traj.wall_time < best[1].wall_time:

@@ -51,6 +51,7 @@ def thread_comparison(
             thread_law=solver.engine_thread_law,
         )
         traj = engine.integrate(built, solver, duration)
+        built.release()
         if traj.status != "complete":
             raise wm.SimulationError(f"benchmark {case.name} on 2 threads {traj.status}")
         if best is None or traj.wall_time < best.wall_time:

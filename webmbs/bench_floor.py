@@ -42,6 +42,7 @@ def floor_comparison(sim: wm.Simulation) -> dict[str, Any]:
     )
     built = engine.build(sim.network, sim.frame, thread_law="symbolic")
     traj = engine.integrate(built, settings, n_steps * step)
+    built.release()
     rk44_us = 1e6 * traj.wall_time / max(traj.steps, 1)
     return {
         "rk44_us_per_step": rk44_us,
@@ -79,6 +80,7 @@ def equal_accuracy(sim: wm.Simulation, window: float, wall_per_orbit: float) -> 
     once = dataclasses.replace(solver, output_interval=window)
     built = engine.build(sim.network, sim.frame, thread_law=once.engine_thread_law)
     mine = engine.integrate(built, once, window).positions[-1]
+    built.release()
     reference, _ = floor_end(2.8 / omega / 4.0)
     error = float(np.abs(mine - reference).max())
     best = None

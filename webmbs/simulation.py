@@ -153,14 +153,17 @@ class Simulation:
                 progress(t, duration)
                 return checks(t, *state)
 
-        traj = engine.integrate(
-            built,
-            self.solver,
-            duration,
-            monitor,
-            self.network.cuts,
-            self._breaker(built),
-        )
+        try:
+            traj = engine.integrate(
+                built,
+                self.solver,
+                duration,
+                monitor,
+                self.network.cuts,
+                self._breaker(built),
+            )
+        finally:
+            built.release()  # the next run in this process gets a clean heap
         results = self._results(traj)
         if not results.complete and raise_on_failure:
             error = DivergenceError if results.metadata["diverged"] else SimulationError

@@ -66,6 +66,31 @@ class BuiltSystem:
     robots: list[Any] = field(default_factory=list)  # engine.robots.RobotRuntime per robot
     active_set: Any = None  # engine.slack.ActiveSetThreads, with thread_law="active_set"
 
+    def release(self) -> None:
+        """Free the Exudyn system once its run has been read back.
+
+        Dropping the last reference is not enough: Exudyn holds the Python callbacks (the
+        pre-step and post-Newton functions, which refer back to this record) and the symbolic
+        spring law (whose expression dictionary refers to ``mbs``), so the system sits in a
+        reference cycle through C++ that Python's collector cannot see, and every run leaked
+        its whole model. Measured (issue 7): the 10 001-node web grew the process by 48 MB a
+        build, and 100 RK44 steps of the next build took 6.0-6.5 s instead of 3.1-3.5 s (its
+        objects no longer lay together in memory). Calling this twice is harmless.
+        """
+        mbs = self.mbs
+        if mbs is None:
+            return
+        mbs.SetPreStepUserFunction(0)
+        mbs.SetPostNewtonUserFunction(0)
+        mbs.Reset()
+        self.keep_alive.clear()
+        self.pre_step_hooks.clear()
+        self.active_set = None
+        self.robots = []
+        self.drives = []
+        self.mbs = None
+        self.container = None
+
 
 def _tension_only_force(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
     """Symbolic spring law: tension only, and the damper may not push either."""
