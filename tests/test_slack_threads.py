@@ -53,3 +53,16 @@ def test_active_set_needs_an_implicit_solver():
         wm.SolverSettings(method="RK44", thread_law="active_set")
     with pytest.raises(InputError, match="thread_law"):
         wm.SolverSettings(thread_law="clipped")
+
+
+def test_active_set_keeps_the_jacobian_pattern():
+    """A slack thread is switched off by zeroing its stiffness and damping, never by
+    ``activeConnector``: the connector stays in Exudyn's Jacobian, so the sparsity pattern
+    (which the sparse LU analyses once, ``reuseAnalyzedPattern``) does not change."""
+    _, length, _, built = snap(GA)
+    (obj,) = built.active_set.objects
+    mbs = built.mbs
+    assert length[-1] < REST and not built.active_set.active[0]
+    assert mbs.GetObjectParameter(obj, "activeConnector")
+    assert mbs.GetObjectParameter(obj, "stiffness") == 0.0
+    assert mbs.GetObjectParameter(obj, "damping") == 0.0

@@ -115,6 +115,14 @@ def _settings(
     ti.generalizedAlpha.spectralRadius = solver.spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = True
     s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    # the Jacobian's sparsity pattern is fixed for a run (the active set zeroes threads'
+    # coefficients instead of removing them, webmbs.engine.slack; robots' objects sit on
+    # threads' own node pairs; a cut changes the number of nonzeros, which makes Exudyn
+    # analyse it again), so Eigen's SparseLU analyses it once instead of at every
+    # factorisation (measured, issue 7, bit for bit the same results: the taut 401-node
+    # web, one spin, 1.33-1.39 -> 1.14-1.31 s; 10 steps of the 10 001-node web 24.6-26.2 ->
+    # 23.2-24.1 s; the 4-robot web within its noise)
+    s.linearSolver.reuseAnalyzedPattern = True
     s.solution.file.write = False
     s.solution.sensors.active = False
     s.parallel.numberOfThreads = solver.threads

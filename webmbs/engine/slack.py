@@ -14,7 +14,7 @@ active set:
 * after Newton has converged on a step (Exudyn's post-Newton function, one Python call per
   converged solve, vectorised over all threads), every thread is *wanted* taut if it is
   stretched, ``L > L0``;
-* if that differs from the thread's ``activeConnector``, the thread is switched and the
+* if that differs from the thread's state, the thread is switched and the
   function returns the number of switches as the step's discontinuous error; Exudyn then
   solves the same step again with the new set (``discontinuous.iterationTolerance`` 0.5:
   any switch repeats it), up to ``max_iterations`` times;
@@ -22,6 +22,14 @@ active set:
   ``k dL + d dL_t`` while stretched and nothing while slack, as in the symbolic law,
   except that its damper may push while it is stretched and closing (the symbolic law
   clips the total at zero).
+
+A slack thread is switched off by zeroing its stiffness and damping, not by Exudyn's
+``activeConnector``: an inactive connector drops its entries from the Jacobian, so every
+switch changed the sparsity pattern, and Exudyn's sparse LU could reuse its analysed
+pattern (``reuseAnalyzedPattern``) only by comparing the number of nonzeros, which two
+threads switching opposite ways leave unchanged. With zeroed coefficients the pattern is
+the same for the whole run, the force is the same zero, and ``activeConnector`` is left to
+the cuts and breaks, which are for good.
 
 Threads attached to rigid bodies, and reeled segments, keep the symbolic law (their ends
 are not plain node coordinates). An explicit solver cannot repeat a step, so the active set
@@ -48,6 +56,9 @@ class ActiveSetThreads:
     ) -> None:
         self.built = built
         self.objects = [built.springs[int(k)] for k in spring_ids]
+        ids = np.asarray(spring_ids, dtype=np.int64)
+        self.stiffness = np.asarray(built.network.stiffness, dtype=float)[ids]
+        self.damping = np.asarray(built.network.damping, dtype=float)[ids]
         self.ends = np.asarray(ends, dtype=np.int64).reshape(-1, 2)
         self.rest_lengths = np.asarray(rest_lengths, dtype=float)
         self.active = np.ones(len(self.objects), dtype=bool)
@@ -72,7 +83,10 @@ class ActiveSetThreads:
         changed = np.flatnonzero(want != self.active)
         mbs = self.built.mbs
         for k in changed:
-            mbs.SetObjectParameter(self.objects[k], "activeConnector", bool(want[k]))
+            taut = bool(want[k])
+            obj = self.objects[k]
+            mbs.SetObjectParameter(obj, "stiffness", float(self.stiffness[k]) if taut else 0.0)
+            mbs.SetObjectParameter(obj, "damping", float(self.damping[k]) if taut else 0.0)
         self.active[changed] = want[changed]
         if changed.size:
             # the Jacobian Exudyn holds is the old set's: modified Newton diverged with it
