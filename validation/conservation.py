@@ -106,7 +106,7 @@ def run(ctx: Context) -> list[CaseResult]:
             tolerance=1e-6,
             reason="1e-6: with the default generalised-alpha (h = T/10000, spectral radius 0.8) "
             "the drift is set by where modified Newton stops (absolute tolerance 1e-6): "
-            "measured 2.2e-7 per orbit at atol 1e-6 and 1.1e-8 at atol 1e-9, nearly the same "
+            "measured 3.0e-7 per orbit at atol 1e-6 and 1.1e-8 at atol 1e-9, nearly the same "
             "at h = T/20000 or with spectral radius 1; the O(h^2) truncation at h omega_lib = "
             "1.1e-3 and the numerical damping of the axial mode (elastic energy 1e-7 of the "
             "scale) are far smaller. 1e-6 is 5x the measured Newton-limited drift",

@@ -81,7 +81,7 @@ def run(ctx: Context) -> list[CaseResult]:
             tolerance=1e-4,
             source=ENGINE + " (both exact point-mass gravity)",
             tolerance_reason="1e-4: the two runs solve the same equations; generalised-alpha at "
-            "h = T/10000 errs by O(h^2) in the libration phase (1.35e-5 of the amplitude "
+            "h = T/10000 errs by O(h^2) in the libration phase (1.6e-5 of the amplitude "
             "against the exact planar Lagrangian over 3 orbits), RK44 at 0.079 s by 2e-6",
             detail=f"{run_text(res['inertial'])} vs {run_text(res['orbital'])}; {common}",
             plots=(
@@ -173,8 +173,9 @@ def _asymmetric_hill(ctx: Context, orbits: float) -> CaseResult:
         "webmbs.analytic.integrate_pitch (linear gradient) minus integrate_planar (exact)",
         tolerance_reason="0.1 % of the effect: the Hill-minus-orbital difference is the "
         "linearisation alone, which the analytic pair reproduces; the integrator errors of the "
-        "two same-step generalised-alpha runs cancel to ~5e-8 of the amplitude (measured), "
-        "2e-5 of the difference itself",
+        "two same-step generalised-alpha runs nearly cancel: 7e-6 of the difference itself "
+        "(measured; where each run's modified Newton stops within its tolerance, 5e-8 when "
+        "both took a fresh Jacobian at every output sample)",
         detail=f"{run_text(runs['hill'])} and {run_text(runs['orbital'])}; 1 km, E A = 1e7 N, "
         f"psi0 = 10 deg, {orbits:g} orbits; max |Exudyn - analytic difference| "
         f"{np.max(np.abs(diff - predicted)) / amplitude:.2e} of the amplitude",

@@ -49,7 +49,7 @@ def run(ctx: Context) -> list[CaseResult]:
     reason = (
         "1e-4 of the amplitude: model and reference share the linear gravity gradient (Hill "
         "frame); the differences are the generalised-alpha O(h^2) phase error at h = T/10000 "
-        "(1.35e-5 of the amplitude over 3 orbits in the planar case) and the tether stretch "
+        "(1.6e-5 of the amplitude over 3 orbits in the planar case) and the tether stretch "
         "(1e-7)"
     )
     detail = f"{run_text(res)}, {orbits:g} orbits; symmetric 2 x 500 kg, 1 km, E A = 1e7 N"

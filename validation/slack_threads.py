@@ -145,8 +145,9 @@ def _robots_web(ctx: Context) -> list[CaseResult]:
             tolerance=0.02,
             source="RK44 at h omega_max = 1.5 with the symbolic tension-only law",
             tolerance_reason="the active set switches at step ends, a first-order error: "
-            "measured 0.15 % over one spin and 0.45 % over a quarter (6 x 6 web: 0.33 % at "
-            "400, 0.15 % at 800 steps per spin, halving with the step)",
+            "measured 0.14 % over one spin in co-rotating coordinates (the default; 0.15 % in "
+            "the orbital frame, 0.45 % over a quarter; 6 x 6 web: 0.33 % at 400, 0.15 % at "
+            "800 steps per spin, halving with the step)",
             detail=detail,
         ),
         CaseResult(
@@ -158,7 +159,9 @@ def _robots_web(ctx: Context) -> list[CaseResult]:
             tolerance=1e-4,
             source="RK44 at h omega_max = 1.5 with the symbolic tension-only law",
             tolerance_reason="generalised-alpha's start-up error on the velocities, O(h^2): "
-            "measured 3.1e-5 at 800 steps per spin (1.1e-4 at 400, 7.8e-6 at 1600)",
+            "measured 1.9e-6 at 800 steps per spin in co-rotating coordinates (the default, "
+            "where the web's velocities are small); in the orbital frame 3.1e-5 (1.1e-4 at "
+            "400, 7.8e-6 at 1600)",
             detail=detail,
         ),
     ]

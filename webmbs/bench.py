@@ -362,7 +362,7 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
         t0 = time.perf_counter()
         built = engine.build(
             sim.network,
-            sim.frame,
+            sim.engine_frame,
             tension_only=case.tension_only,
             thread_law=sim.solver.engine_thread_law,
         )

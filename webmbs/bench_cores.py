@@ -46,7 +46,7 @@ def thread_comparison(
     for _ in range(repeat):
         built = engine.build(
             sim.network,
-            sim.frame,
+            sim.engine_frame,
             tension_only=case.tension_only,
             thread_law=solver.engine_thread_law,
         )

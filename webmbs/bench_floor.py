@@ -78,7 +78,7 @@ def equal_accuracy(sim: wm.Simulation, window: float, wall_per_orbit: float) -> 
         return floor_integrate(floor, window / n, n).positions[-1], window / n
 
     once = dataclasses.replace(solver, output_interval=window)
-    built = engine.build(sim.network, sim.frame, thread_law=once.engine_thread_law)
+    built = engine.build(sim.network, sim.engine_frame, thread_law=once.engine_thread_law)
     mine = engine.integrate(built, once, window).positions[-1]
     built.release()
     reference, _ = floor_end(2.8 / omega / 4.0)

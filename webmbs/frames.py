@@ -209,3 +209,141 @@ class OrbitalFrame:
             "rotation": rot @ np.asarray(bodies["rotation"], dtype=float),
             "angular_velocity": (rot @ omega[..., None])[..., 0],
         }
+
+
+def _rz(angle: np.ndarray) -> np.ndarray:
+    """Rotations about z by ``angle`` [rad], shape (..., 3, 3)."""
+    c, s = np.cos(angle), np.sin(angle)
+    rz = np.zeros((*np.shape(angle), 3, 3))
+    rz[..., 0, 0] = c
+    rz[..., 0, 1] = -s
+    rz[..., 1, 0] = s
+    rz[..., 1, 1] = c
+    rz[..., 2, 2] = 1.0
+    return rz
+
+
+def axis_basis(axis: np.ndarray) -> np.ndarray:
+    """Columns x, y, z of an orthonormal basis with z along ``axis`` (x: the first
+    coordinate axis projected on the plane, or the second if ``axis`` is along the first)."""
+    z = np.asarray(axis, dtype=float)
+    z = z / np.linalg.norm(z)
+    e = np.eye(3)[0] if abs(z[0]) < 0.9 else np.eye(3)[1]
+    x = e - (e @ z) * z
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+@dataclass(frozen=True)
+class CoRotatingFrame:
+    """Engine coordinates that turn with a spinning structure (issue 7).
+
+    The origin is ``base``'s reference point, on its circular orbit; the axes start as
+    ``basis`` (columns x, y, z in ``base``'s axes at t = 0, z the spin axis) and turn at the
+    constant inertial ``rate`` W [rad/s] about z, which stays fixed in inertial space. A web
+    spinning at W is at rest here, so its stiff threads no longer turn under the implicit
+    solver's Jacobian from one step to the next.
+
+    The equations of motion in these coordinates (``basis`` is inertial at t = 0, so the
+    frame's angular velocity W z is constant in its own axes) add to gravity the centrifugal
+    force ``m W^2 (x, y, 0)``, the Coriolis force ``-2 m W z x v`` and, the origin being in
+    free fall on the circle, ``-m a_O = -m mu E / R0^3``, where ``E(t)`` is the Earth's
+    centre in these coordinates (:meth:`earth_position`), turning at ``n - W`` about z for
+    the default axis. Gravity itself, ``-mu m (x - E) / |x - E|^3``, has a moving source.
+
+    A simulation never reports these coordinates: the engine converts every sample to
+    ``base``'s (:meth:`to_base`), so results, monitors and outputs see the orbital frame.
+    """
+
+    base: OrbitalFrame
+    basis: np.ndarray
+    rate: float
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.base, OrbitalFrame) or self.base.linear:
+            raise InputError(
+                "co-rotating coordinates need the exact orbital frame as their base (got "
+                f"{getattr(self.base, 'name', type(self.base).__name__)!r}); use "
+                "frame='orbital'"
+            )
+        basis = np.array(self.basis, dtype=float)
+        if basis.shape != (3, 3) or not np.allclose(basis.T @ basis, np.eye(3), atol=1e-12):
+            raise InputError("'basis' must be a 3x3 orthonormal matrix")
+        if np.linalg.det(basis) < 0:
+            raise InputError("'basis' must be right-handed (determinant +1)")
+        basis.setflags(write=False)
+        object.__setattr__(self, "basis", basis)
+        object.__setattr__(self, "rate", v.real("rate", self.rate, "rad/s"))
+
+    @classmethod
+    def about(cls, base: OrbitalFrame, axis: np.ndarray, rate: float) -> CoRotatingFrame:
+        """Coordinates turning at ``rate`` [rad/s] about ``axis`` (``base``'s axes at
+        t = 0, a non-zero 3-vector)."""
+        axis = v.vector3("axis", axis)
+        if not np.linalg.norm(axis) > 0:
+            raise InputError(f"'axis' must be a non-zero 3-vector (got {axis.tolist()})")
+        return cls(base, axis_basis(axis), rate)
+
+    name = "co-rotating"
+
+    @property
+    def mean_motion(self) -> float:
+        """The base frame's rate n [rad/s]."""
+        return self.base.mean_motion
+
+    @property
+    def radius(self) -> float:
+        """The reference orbit's radius R0 [m]."""
+        return self.base.radius
+
+    @property
+    def mu(self) -> float:
+        return self.base.mu
+
+    def base_from_engine(self, t: np.ndarray) -> np.ndarray:
+        """Rotation from these axes to ``base``'s at times t, shape (..., 3, 3)."""
+        t = np.asarray(t, dtype=float)
+        return _rz(-self.mean_motion * t) @ self.basis @ _rz(self.rate * t)
+
+    def to_base(
+        self, t: np.ndarray, q: np.ndarray, qd: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``base`` frame coordinates [m] and velocities relative to it [m/s] from these;
+        ``q``, ``qd`` of shape (nt, n, 3) for times (nt,), or (n, 3) for a scalar t."""
+        rot = self.base_from_engine(t)
+        if np.ndim(t):
+            rot = rot[:, None]
+        q = np.asarray(q, dtype=float)
+        spin = np.cross(np.array([0.0, 0.0, self.rate]), q)
+        x = (rot @ q[..., None])[..., 0]
+        rate = (rot @ (np.asarray(qd, dtype=float) + spin)[..., None])[..., 0]
+        return x, rate - np.cross(np.array([0.0, 0.0, self.mean_motion]), x)
+
+    def from_base(self, t: float, x: np.ndarray, xd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """These coordinates from ``base``'s, at a scalar time ``t`` [s]."""
+        rot_t = self.base_from_engine(t).T
+        x = np.asarray(x, dtype=float)
+        rate = np.asarray(xd, dtype=float) + np.cross(np.array([0.0, 0.0, self.mean_motion]), x)
+        q = x @ rot_t.T
+        return q, rate @ rot_t.T - np.cross(np.array([0.0, 0.0, self.rate]), q)
+
+    def to_inertial(
+        self, t: np.ndarray, q: np.ndarray, qd: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Inertial positions [m] and velocities [m/s] from these coordinates."""
+        return self.base.to_inertial(t, *self.to_base(t, q, qd))
+
+    def from_inertial(
+        self, t: float, r: np.ndarray, v_: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """These coordinates from inertial r [m], v [m/s]."""
+        return self.from_base(t, *self.base.from_inertial(t, r, v_))
+
+    def earth_position(self, t: float) -> np.ndarray:
+        """The Earth's centre in these coordinates at time ``t`` [s] [m]."""
+        return self.base_from_engine(t).T @ np.array([-self.radius, 0.0, 0.0])
+
+    def attitude_from_inertial(self, t: float, rotation: np.ndarray, omega: np.ndarray):
+        raise InputError(
+            "co-rotating coordinates take point masses and robots only, not rigid bodies"
+        )

@@ -21,7 +21,7 @@ from webmbs import engine
 from webmbs import validators as v
 from webmbs.errors import DivergenceError, InputError, SimulationError
 from webmbs.exports.topology import network_topology
-from webmbs.frames import FRAME_NAMES, InertialFrame, OrbitalFrame, lvlh_basis
+from webmbs.frames import FRAME_NAMES, CoRotatingFrame, InertialFrame, OrbitalFrame, lvlh_basis
 from webmbs.model.network import PointMassNetwork
 from webmbs.orbit import Orbit
 from webmbs.outputs import (
@@ -101,6 +101,20 @@ class Simulation:
             model.orbit.eccentricity,
             coupling_frequency=self.network.reel_frequency(),
         )
+        if self.solver.co_rotation_rate is not None and frame != "orbital":
+            raise InputError(
+                f"co-rotation ('co_rotation_rate') needs frame 'orbital' (got {frame!r})"
+            )
+
+    @property
+    def engine_frame(self) -> InertialFrame | OrbitalFrame | CoRotatingFrame:
+        """The coordinates Exudyn integrates in: the simulation's frame, or the co-rotating
+        coordinates of ``solver.co_rotation_rate`` (the engine reports its samples in the
+        simulation's frame either way)."""
+        rate = self.solver.co_rotation_rate
+        if rate is None:
+            return self.frame
+        return CoRotatingFrame.about(self.frame, np.array(self.solver.co_rotation_axis), rate)
 
     def _com_state(self) -> tuple[np.ndarray, np.ndarray]:
         net = self.network
@@ -144,7 +158,9 @@ class Simulation:
         if orbits is not None:
             duration = v.positive("orbits", orbits) * self.orbit_period
         duration = v.positive("duration", duration, "s")
-        built = engine.build(self.network, self.frame, thread_law=self.solver.engine_thread_law)
+        built = engine.build(
+            self.network, self.engine_frame, thread_law=self.solver.engine_thread_law
+        )
         monitor = self._monitor(built)
         if progress is not None:
             checks = monitor

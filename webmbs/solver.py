@@ -68,6 +68,13 @@ class SolverSettings:
             modified Newton diverge on every step (contractivity ~2.7), so Exudyn wasted
             three iterations, restarted the step and took a fresh Jacobian anyway.
             :meth:`webmbs.web.WebSystem.solver` sets it.
+        co_rotation_rate: if given, Exudyn integrates in coordinates turning at this
+            inertial rate [rad/s] about ``co_rotation_axis``
+            (:class:`webmbs.frames.CoRotatingFrame`; orbital frame, point masses and robots
+            only). A web spinning at that rate is at rest in them, so generalised-alpha can
+            keep its Jacobian across steps. Results are still in the simulation's frame.
+        co_rotation_axis: the axis of ``co_rotation_rate``, in the simulation frame's axes
+            at t = 0 (a non-zero 3-vector) [-].
     """
 
     method: str = "RK44"
@@ -81,6 +88,8 @@ class SolverSettings:
     thread_law: str = "auto"
     switch_iterations: int = 5
     jacobian_every_step: bool = False
+    co_rotation_rate: float | None = None
+    co_rotation_axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
 
     def __post_init__(self) -> None:
         v.one_of("method", self.method, METHODS)
@@ -99,6 +108,16 @@ class SolverSettings:
             raise v.InputError(
                 f"'jacobian_every_step' must be True or False (got {self.jacobian_every_step!r})"
             )
+        if self.co_rotation_rate is not None:
+            object.__setattr__(
+                self, "co_rotation_rate", v.real("co_rotation_rate", self.co_rotation_rate, "rad/s")
+            )
+        axis = v.vector3("co_rotation_axis", self.co_rotation_axis)
+        if not float(axis @ axis) > 0.0:
+            raise v.InputError(
+                f"'co_rotation_axis' must be a non-zero 3-vector (got {axis.tolist()})"
+            )
+        object.__setattr__(self, "co_rotation_axis", tuple(float(c) for c in axis))
         object.__setattr__(self, "step", v.positive("step", self.step, "s"))
         object.__setattr__(
             self, "output_interval", v.positive("output_interval", self.output_interval, "s")

@@ -30,7 +30,8 @@ import numpy as np
 
 from webmbs.engine._exudyn import CreateSymbolicUserFunction, esym, exu, items
 from webmbs.engine.slack import ActiveSetThreads
-from webmbs.frames import InertialFrame, OrbitalFrame
+from webmbs.errors import InputError
+from webmbs.frames import CoRotatingFrame, InertialFrame, OrbitalFrame
 from webmbs.model.network import PointMassNetwork
 
 
@@ -107,11 +108,12 @@ def _sparse(triplets: list[list[float]], size: int) -> Any:
 def _frame_triplets(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> tuple:
     """Stiffness and damping triplets (row, column, value) and the load of the frame terms
     (see :func:`frame_matrices`)."""
-    n = frame.mean_motion
+    co_rotating = isinstance(frame, CoRotatingFrame)
+    n = frame.rate if co_rotating else frame.mean_motion  # the coordinates' rate about z
     m = np.asarray(masses, dtype=float)
     size = 3 * len(m)
     base = 3 * np.arange(len(m))
-    if frame.linear:  # Hill: 3n^2 x, 0, -n^2 z
+    if not co_rotating and frame.linear:  # Hill: 3n^2 x, 0, -n^2 z
         axes, coef = (0, 2), (-3.0 * n * n, n * n)
     else:  # centrifugal n^2 (X, Y, 0)
         axes, coef = (0, 1), (-n * n, -n * n)
@@ -120,7 +122,7 @@ def _frame_triplets(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) ->
     k_trip = np.column_stack([rows, rows, values])
     f = np.zeros(size)
     f[rows] = -values * np.concatenate([ref[:, a] for a in axes])
-    if not frame.linear:
+    if not co_rotating and not frame.linear:
         f[base] += m * n * n * frame.radius  # the centrifugal load of the offset origin
     d_trip = np.column_stack(  # Coriolis
         [
@@ -174,6 +176,65 @@ def _add_frame_terms(
             )
         )
     return objects
+
+
+FAR_SOURCE_DISTANCE = 1e14  # [m]: see co_rotating_far_source
+
+
+def co_rotating_far_source(frame: CoRotatingFrame, t: float) -> tuple[list[float], float]:
+    """Position [m] and gravitational parameter [m^3/s^2] of a point source that acts as the
+    uniform field ``-a_O = -mu E / R0^3`` (the origin's free fall) at time ``t`` [s].
+
+    The field is uniform, but Exudyn has no load that is uniform over many point masses and
+    can move with time at the cost of one call per step; a source ``D`` = 1e14 m away on the
+    far side of the origin, of strength ``n^2 R0 D^2``, pulls every node by ``m n^2 R0``
+    along ``-E / R0``, with a gradient ``n^2 R0 / D`` that is 1e-7 of the real tide and a
+    rounding of ``x - S`` (ulp 0.016 m at 1e14 m) that moves its magnitude by 3e-16.
+    Updated together with the Earth's position, the two cancel to the tidal field exactly
+    where the frozen Earth and frozen uniform term agree."""
+    earth = frame.earth_position(t)
+    far = -earth / frame.radius * FAR_SOURCE_DISTANCE
+    return far.tolist(), frame.mean_motion**2 * frame.radius * FAR_SOURCE_DISTANCE**2
+
+
+def _add_point_source(
+    mbs: Any, attracted: list[tuple[int, float]], position: list[float], mu: float
+) -> tuple[int, list[int]]:
+    """A ground point at ``position`` [m] pulling every (marker, mass) by inverse-square
+    gravity of parameter ``mu`` [m^3/s^2]; returns the ground object and the connectors."""
+    ground = mbs.AddObject(
+        items.ObjectGround(
+            referencePosition=position, visualization=items.VObjectGround(show=False)
+        )
+    )
+    ground_marker = mbs.AddMarker(items.MarkerBodyPosition(bodyNumber=ground))
+    connectors = [
+        mbs.AddObject(
+            items.ObjectConnectorGravity(
+                markerNumbers=[ground_marker, mk],
+                gravitationalConstant=mu,
+                mass0=1.0,
+                mass1=float(mass),
+                visualization=items.VObjectConnectorGravity(show=False),
+            )
+        )
+        for mk, mass in attracted
+    ]
+    return ground, connectors
+
+
+def _co_rotation_hook(built: BuiltSystem, frame: CoRotatingFrame, grounds: list[int]):
+    """The pre-step hook moving the Earth and the far source to where they are at the
+    step's midpoint (second order in the step for their motion, n - W ~ W about z)."""
+    mbs = built.mbs
+    earth, far = grounds
+
+    def hook(t: float) -> None:
+        mid = t + 0.5 * built.step_size
+        mbs.SetObjectParameter(earth, "referencePosition", frame.earth_position(mid).tolist())
+        mbs.SetObjectParameter(far, "referencePosition", co_rotating_far_source(frame, mid)[0])
+
+    return hook
 
 
 def _add_rigid_bodies(
@@ -379,6 +440,12 @@ def build(
     from webmbs.engine import drives as drive_engine
     from webmbs.engine import robots as robot_engine
 
+    if isinstance(frame, CoRotatingFrame) and (network.bodies or network.drives):
+        raise InputError(
+            "co-rotating coordinates take point masses and robots only (got "
+            f"{len(network.bodies)} rigid bodies and {len(network.drives)} length drives); "
+            "run this model without co-rotation"
+        )
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     q0, qd0 = frame.from_inertial(0.0, network.positions, network.velocities)
@@ -415,31 +482,27 @@ def build(
     ]
 
     linear = isinstance(frame, OrbitalFrame) and frame.linear
+    co_rotating = isinstance(frame, CoRotatingFrame)
     gravity_objects = []
+    grounds = []
     if not linear:
-        centre = [-frame.radius, 0.0, 0.0] if isinstance(frame, OrbitalFrame) else [0.0] * 3
-        earth = mbs.AddObject(
-            items.ObjectGround(
-                referencePosition=centre, visualization=items.VObjectGround(show=False)
-            )
-        )
-        earth_marker = mbs.AddMarker(items.MarkerBodyPosition(bodyNumber=earth))
+        if co_rotating:
+            centre = frame.earth_position(0.0).tolist()
+        elif isinstance(frame, OrbitalFrame):
+            centre = [-frame.radius, 0.0, 0.0]
+        else:
+            centre = [0.0] * 3
         attracted = list(zip(markers[: network.n_nodes], network.masses, strict=True))
         attracted += list(zip(body_markers, [b.mass for b in network.bodies], strict=True))
-        for mk, mass in attracted:
-            gravity_objects.append(
-                mbs.AddObject(
-                    items.ObjectConnectorGravity(
-                        markerNumbers=[earth_marker, mk],
-                        gravitationalConstant=network.mu,
-                        mass0=1.0,
-                        mass1=float(mass),
-                        visualization=items.VObjectConnectorGravity(show=False),
-                    )
-                )
-            )
+        sources = [(centre, network.mu)]
+        if co_rotating:
+            sources.append(co_rotating_far_source(frame, 0.0))
+        for position, mu in sources:
+            ground, connectors = _add_point_source(mbs, attracted, position, mu)
+            grounds.append(ground)
+            gravity_objects += connectors
     frame_objects = []
-    if isinstance(frame, OrbitalFrame):
+    if isinstance(frame, OrbitalFrame | CoRotatingFrame):
         frame_objects = _add_frame_terms(mbs, nodes, network.masses, q0, frame)
 
     built = BuiltSystem(
@@ -513,6 +576,8 @@ def build(
         built.active_set.apply()  # threads slack at the start begin switched off
     if runtimes:
         built.pre_step_hooks.append(drive_engine.drive_hook(built, network))
+    if co_rotating:
+        built.pre_step_hooks.append(_co_rotation_hook(built, frame, grounds))
     if built.robots:
         built.pre_step_hooks.append(robot_engine.robot_hook(built))
     return built

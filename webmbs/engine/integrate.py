@@ -20,6 +20,7 @@ import numpy as np
 from webmbs.engine import drives as drive_engine
 from webmbs.engine._exudyn import exu
 from webmbs.engine.builder import BuiltSystem
+from webmbs.frames import CoRotatingFrame
 from webmbs.model.network import BREAK_PREFIX
 from webmbs.solver import SolverSettings
 
@@ -42,7 +43,8 @@ Breaker = Callable[[float, np.ndarray, np.ndarray, dict, dict], "list[int]"]
 
 @dataclass(frozen=True)
 class Trajectory:
-    """Sampled states in the frame's coordinates.
+    """Sampled states in the frame's coordinates (co-rotating engine coordinates are
+    converted to their base frame's, :class:`webmbs.frames.CoRotatingFrame`).
 
     Attributes:
         time: sample times [s], shape (nt,).
@@ -50,6 +52,7 @@ class Trajectory:
         velocities: node velocities relative to the frame [m/s], shape (nt, n, 3).
         steps: time steps taken.
         newton_iterations: Newton iterations (implicit solver; 0 for explicit).
+        jacobians: Newton Jacobians computed and factorised (implicit solver).
         wall_time: wall-clock time of the integration [s].
         status: ``"complete"`` or why the run stopped.
         diverged: True if it stopped because the state blew up (non-finite, or a monitor's
@@ -79,6 +82,7 @@ class Trajectory:
     drives: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
     masses: np.ndarray | None = None
     body_masses: np.ndarray | None = None
+    jacobians: int = 0
 
 
 def _settings(
@@ -87,6 +91,7 @@ def _settings(
     n_steps: int,
     has_stator: bool = False,
     varying_mass: bool = False,
+    has_drives: bool = False,
 ) -> exu.SimulationSettings:
     s = exu.SimulationSettings()
     ti = s.timeIntegration
@@ -101,7 +106,7 @@ def _settings(
     # length drives and robots change the masses between steps; Exudyn must rebuild its
     # mass matrix
     ti.reuseConstantMassMatrix = not varying_mass
-    # a Jacobian at every step: with length drives and robots (varying_mass), and when the
+    # a Jacobian at every step: with length drives, and when the
     # solver asks for it (spinning webs, SolverSettings.jacobian_every_step). Exudyn's
     # residual recomputes the mass matrix, so a stale Jacobian only slows Newton down; but
     # measured (issue 7): on the taut 401-node web, one spin, a Jacobian kept from the step
@@ -109,7 +114,10 @@ def _settings(
     # Jacobians 736 -> 400 and the CPU time 2.9 -> 1.6 s, results equal to 2e-8. The
     # 5-segment deployment keeps it: without, 206 instead of 10006 Jacobians, but 40 % more
     # iterations and no faster (its cost is the drive's pre-step)
-    ti.newton.modifiedNewtonJacUpdatePerStep = varying_mass or solver.jacobian_every_step
+    # Robots no longer force it: co-rotating (no jacobian_every_step), the 10 x 10 web with
+    # four robots, half a spin: 445 -> 46 Jacobians, 0.70 -> 0.45 s, end positions 1.23e-4 m
+    # from RK44 either way
+    ti.newton.modifiedNewtonJacUpdatePerStep = has_drives or solver.jacobian_every_step
     ti.newton.relativeTolerance = solver.newton_relative_tolerance
     ti.newton.absoluteTolerance = solver.newton_absolute_tolerance
     ti.generalizedAlpha.spectralRadius = solver.spectral_radius
@@ -161,14 +169,22 @@ def _cut_hook(built: BuiltSystem, cuts, step: float, cut_times: dict[str, float]
     return hook
 
 
-def _install_pre_step(built: BuiltSystem, cuts, step: float) -> dict[str, float]:
-    """One Exudyn pre-step function running the hooks (motor holds, length drives) and the
-    cut checks, with the time at the start of the step (Exudyn passes the end); none when
-    nothing needs it. A hook that returns a sentence stops the run before the step."""
-    cut_times: dict[str, float] = {}
+def _install_pre_step(
+    built: BuiltSystem,
+    cuts,
+    step: float,
+    sampler: Callable[[float], bool] | None = None,
+    cut_times: dict[str, float] | None = None,
+) -> dict[str, float]:
+    """One Exudyn pre-step function running the sampler (implicit runs), the hooks (motor
+    holds, length drives, robots, co-rotation) and the cut checks, with the time at the
+    start of the step (Exudyn passes the end); none when nothing needs it. A hook that
+    returns a sentence, or a sampler that returns False, stops the run before the step.
+    Cut times go into ``cut_times`` (a new dict if None), which is returned."""
+    cut_times = {} if cut_times is None else cut_times
     holds = list(built.pre_step_hooks)
     cut_hook = _cut_hook(built, cuts, step, cut_times) if cuts else None
-    if not holds and cut_hook is None:
+    if not holds and cut_hook is None and sampler is None:
         return cut_times
     mbs = built.mbs
     state = {"cut_hook": cut_hook}
@@ -179,6 +195,8 @@ def _install_pre_step(built: BuiltSystem, cuts, step: float) -> dict[str, float]
         # the step's start from Exudyn: after a rejected step it retries a shorter one
         t = mbs_.systemData.GetTime(start_of_step)
         built.step_size = t_end - t
+        if sampler is not None and not sampler(t):
+            return False
         for hold in holds:
             reason = hold(t)
             if reason:
@@ -186,7 +204,7 @@ def _install_pre_step(built: BuiltSystem, cuts, step: float) -> dict[str, float]
                 return False
         if state["cut_hook"] is not None and state["cut_hook"](t):
             state["cut_hook"] = None
-            if not holds:
+            if not holds and sampler is None:
                 mbs.SetPreStepUserFunction(0)
         return True
 
@@ -219,6 +237,7 @@ def integrate(
         or bool(built.robots),
         # length drives move node masses between steps, robots move along segments
         varying_mass=bool(built.drives) or bool(built.robots),
+        has_drives=bool(built.drives),
     )
     built.step_size = h
     mbs = built.mbs
@@ -229,6 +248,7 @@ def integrate(
         mbs.SetPostNewtonUserFunction(built.active_set)
     idx = built.ode2_index
     ref = built.reference
+    co_rotating = built.frame if isinstance(built.frame, CoRotatingFrame) else None
 
     out = exu.OutputVariableType
     body_samples: dict[str, list[np.ndarray]] = {
@@ -280,6 +300,8 @@ def integrate(
                     rt.sample(t, anchors_r[chain], anchors_v[chain])
                 )
             mass_samples.append(drive_engine.engine_masses(built))
+        if co_rotating is not None:  # the simulation's frame, never the engine's
+            return co_rotating.to_base(t, ref + q[idx], qd[idx])
         return ref + q[idx], qd[idx]
 
     if solver.method == "RK44":
@@ -290,15 +312,63 @@ def integrate(
     p0, v0 = sample()
     pos.append(p0)
     vel.append(v0)
-    cut_times = _install_pre_step(built, cuts, h)
     status = "complete"
     diverged = False
     steps = 0
+    ended: dict[str, object] = {}  # set when a sample's checks end the run
+    cut_times: dict[str, float] = {}
+
+    def take_sample(t: float) -> bool:
+        """Store the state at ``t`` [s] and run the checks on it; False ends the run."""
+        p, vv = sample(t)
+        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(vv))):
+            ended["diverged"] = True
+            ended["status"] = (
+                f"diverged between t = {times[-1]:.6g} s and {t:.6g} s: non-finite state"
+            )
+            return False
+        times.append(t)
+        pos.append(p)
+        vel.append(vv)
+        latest = {k: np.array(v[-1:]) for k, v in body_samples.items() if v}
+        if breaker is not None:
+            for k in breaker(t, p, vv, latest, cut_times):
+                mbs.SetObjectParameter(built.springs[k], "activeConnector", False)
+                cut_times[f"{BREAK_PREFIX}{k}"] = t
+        if monitor is not None:
+            stop = monitor(t, p, vv, latest, cut_times)
+            if stop is not None:
+                ended["diverged"] = stop.diverged
+                ended["status"] = f"stopped at t = {t:.6g} s: {stop.reason}"
+                return False
+        return True
+
+    # The implicit solver samples inside one SolveSteps call, from the pre-step function:
+    # Exudyn takes a fresh Jacobian at the start of every SolveSteps call, so chunks of one
+    # output interval each cost a Jacobian that modified Newton would otherwise keep
+    # (measured, issue 7: co-rotating 401-node web, one spin of 400 steps, 100 -> 1
+    # Jacobians, 0.72 -> 0.30 s). RK44 has no Jacobian and keeps its chunks (no Python call
+    # per step). A sample is the state at the start of the first step at or after its
+    # output time (the same grid, unless Newton halved a step).
+    in_step = solver.method != "RK44"
+    interval = per_chunk * h
+    next_sample = [interval]
+
+    def sampler(t: float) -> bool:
+        # half a step of slack: Exudyn's clock is a sum of steps and drifts from k h by
+        # round-off (5e-9 s after 10 000 steps of 0.55 s)
+        if t < next_sample[0] - 0.5 * h or t > end_time - 0.5 * h:
+            return True  # not due, or the end's sample, taken after the run
+        while next_sample[0] < t + 0.5 * h:
+            next_sample[0] += interval
+        return take_sample(t)
+
+    _install_pre_step(built, cuts, h, sampler if in_step else None, cut_times)
     wall0 = _time.perf_counter()
     log = io.StringIO()
     with contextlib.redirect_stdout(log):
         engine.InitializeSolver(mbs, settings)
-        for end_step in ends:
+        for end_step in [n_steps] if in_step else ends:
             t_end = end_step * h
             engine.it.endTime = t_end
             try:
@@ -310,6 +380,10 @@ def integrate(
                 reason = "the solver did not converge"
             # Exudyn's step index after a chunk is one past the steps it took
             steps += int(engine.it.currentStepIndex) - 1
+            if ended:  # a sample's checks (in the pre-step) refused the next step
+                steps -= 1
+                status, diverged = str(ended["status"]), bool(ended["diverged"])
+                break
             if built.stop_reason:  # a hook stopped the run before its next step
                 # Exudyn has already advanced its clock to the end of the step it refused;
                 # the state is still the one at that step's start
@@ -325,27 +399,9 @@ def integrate(
             if not ok:
                 status = f"stopped at t = {times[-1]:.6g} s: {reason}"
                 break
-            p, vv = sample(float(engine.it.currentTime))
-            if not (np.all(np.isfinite(p)) and np.all(np.isfinite(vv))):
-                diverged = True
-                status = (
-                    f"diverged between t = {times[-1]:.6g} s and {t_end:.6g} s: non-finite state"
-                )
+            if not take_sample(float(engine.it.currentTime)):
+                status, diverged = str(ended["status"]), bool(ended["diverged"])
                 break
-            times.append(float(engine.it.currentTime))
-            pos.append(p)
-            vel.append(vv)
-            latest = {k: np.array(v[-1:]) for k, v in body_samples.items() if v}
-            if breaker is not None:
-                for k in breaker(times[-1], p, vv, latest, cut_times):
-                    mbs.SetObjectParameter(built.springs[k], "activeConnector", False)
-                    cut_times[f"{BREAK_PREFIX}{k}"] = times[-1]
-            if monitor is not None:
-                stop = monitor(times[-1], p, vv, latest, cut_times)
-                if stop is not None:
-                    diverged = stop.diverged
-                    status = f"stopped at t = {times[-1]:.6g} s: {stop.reason}"
-                    break
         with contextlib.suppress(Exception):
             engine.FinalizeSolver(mbs, settings)
     wall = _time.perf_counter() - wall0
@@ -356,6 +412,7 @@ def integrate(
         velocities=np.array(vel),
         steps=steps,
         newton_iterations=int(getattr(engine.it, "newtonStepsCount", 0)),
+        jacobians=int(getattr(engine.it, "newtonJacobiCount", 0)),
         wall_time=wall,
         status=status,
         diverged=diverged,

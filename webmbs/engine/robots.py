@@ -74,7 +74,7 @@ from typing import Any
 import numpy as np
 
 from webmbs.engine._exudyn import exu, items
-from webmbs.frames import OrbitalFrame
+from webmbs.frames import CoRotatingFrame, OrbitalFrame
 from webmbs.model.network import PointMassNetwork
 from webmbs.model.robots import RobotPath
 
@@ -149,7 +149,7 @@ class RobotRuntime:
         vel = qd[self.node_index[p : p + 2]]
         # gravity at the robot's predicted midpoint position (held over the step)
         position = w[0] * x[p] + w[1] * x[p + 1] + 0.5 * h * (w[0] * vel[0] + w[1] * vel[1])
-        force = self._weight(position, frame)
+        force = self._weight(position, frame, t + 0.5 * h)
         forces = {p: np.concatenate([w[0] * force, w[1] * force])}
         for step, impulse in self._impulses(t, h, x):
             forces[step] = forces.get(step, np.zeros(6)) + impulse
@@ -178,9 +178,15 @@ class RobotRuntime:
                 self.touched.setdefault(step, ("force only",))
             mbs.SetObjectParameter(self.objects[step], "forceVector", f.tolist())
 
-    def _weight(self, position: np.ndarray, frame: Any) -> np.ndarray:
-        """Gravity and the frame's constant load on the robot at ``position`` [N]."""
+    def _weight(self, position: np.ndarray, frame: Any, t: float) -> np.ndarray:
+        """Gravity and the frame's position-independent load on the robot at ``position``
+        at time ``t`` [N] (co-rotating coordinates: the Earth's centre E(t) moves, and the
+        origin's free fall adds -m mu E / R0^3)."""
         m, mu = self.robot.mass, self.built.network.mu
+        if isinstance(frame, CoRotatingFrame):
+            earth = frame.earth_position(t)
+            big = position - earth
+            return -mu * m * big / np.linalg.norm(big) ** 3 - mu * m * earth / frame.radius**3
         if isinstance(frame, OrbitalFrame):
             if frame.linear:
                 return np.zeros(3)
@@ -196,12 +202,13 @@ class RobotRuntime:
         mass_m = _kron(ww, _I3)
         damping = _kron(wc, 2.0 * xd * _I3) if xd else None
         stiffness = _kron(wc, xdd * _I3) if xdd else None
-        if isinstance(frame, OrbitalFrame):
-            n = frame.mean_motion
+        if isinstance(frame, OrbitalFrame | CoRotatingFrame):
+            co_rotating = isinstance(frame, CoRotatingFrame)
+            n = frame.rate if co_rotating else frame.mean_motion  # the coordinates' rate
             gyro = np.array([[0.0, -2.0 * n, 0.0], [2.0 * n, 0.0, 0.0], [0.0, 0.0, 0.0]])
             field_ = (
                 np.diag([-3.0 * n * n, 0.0, n * n])
-                if frame.linear
+                if not co_rotating and frame.linear
                 else np.diag([-n * n, -n * n, 0.0])
             )
             damping = _kron(ww, gyro) + (0.0 if damping is None else damping)

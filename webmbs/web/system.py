@@ -335,8 +335,20 @@ class WebSystem:
         step_factor: float = 3.0,
         samples_per_spin: int = 100,
         spin_rate: float | None = None,
+        co_rotating: bool | None = None,
     ) -> SolverSettings:
         """Integrator settings that suit a spinning web, ``samples_per_spin`` samples per spin.
+
+        - **Co-rotation** (``co_rotating``; default: on for generalised-alpha in the
+          orbital frame, for a web without a rigid hub spinning at its own rate): Exudyn
+          integrates in coordinates turning with the web at its inertial spin rate about
+          its normal (:class:`webmbs.frames.CoRotatingFrame`; results stay in the orbital
+          frame), where the taut web is at rest, so modified Newton keeps one Jacobian for
+          the run. Measured (issue 7), one spin of the 401-node web at 400 steps per spin:
+          1.18 -> 0.34 s, and over a quarter spin the end positions err by 6e-7 m against
+          3.6e-4 m in the orbital frame (RK4 reference at a quarter of its stability
+          step); 10 x 10 web with four robots, half a spin at 800 steps per spin: 0.67 ->
+          0.45 s, 1.2e-4 against 1.7e-3 m from RK44 at the threads' step.
 
         - A taut web (``slack=False``) in the orbital or Hill frame: generalised-alpha
           (spectral radius 0.8) with ``steps_per_spin`` (default 400) steps per spin
@@ -397,15 +409,29 @@ class WebSystem:
             step = interval / max(1, math.ceil(interval / min(step, interval) - 1e-9))
             return SolverSettings(method="RK44", step=step, output_interval=interval)
         step = period / steps
+        eligible = frame == "orbital" and self.hub is None and spin_rate is None
+        if co_rotating is None:
+            co_rotating = eligible
+        elif not isinstance(co_rotating, bool):
+            raise InputError(f"'co_rotating' must be True, False or None (got {co_rotating!r})")
+        elif co_rotating and not eligible:
+            raise InputError(
+                "'co_rotating' needs frame 'orbital', no rigid hub and the web's own spin "
+                f"rate (got frame={frame!r}, hub={getattr(self.hub, 'name', None)!r}, "
+                f"spin_rate={spin_rate!r})"
+            )
         return SolverSettings(
             method="GeneralizedAlpha",
             step=step,
             output_interval=max(step, interval),
             spectral_radius=0.0 if slack else 0.8,
             thread_law="active_set",
-            # the web turns under its stiff threads: a Jacobian one step old makes modified
-            # Newton diverge (issue 7; SolverSettings.jacobian_every_step)
-            jacobian_every_step=True,
+            # in the orbital frame the web turns under its stiff threads: a Jacobian one
+            # step old makes modified Newton diverge (issue 7;
+            # SolverSettings.jacobian_every_step); co-rotating, it stands still
+            jacobian_every_step=not co_rotating,
+            co_rotation_rate=self.inertial_spin_rate if co_rotating else None,
+            co_rotation_axis=tuple(float(c) for c in web_plane_basis(self.normal)[:, 2]),
         )
 
     # -- discretisation ----------------------------------------------------------------------
