@@ -75,6 +75,8 @@ class BenchCase:
     # compare with the floor at equal accuracy over this window (orbits, or spins for a web)
     accuracy_window: float | None = None
     compare_threads: bool = False  # rerun with 2 Exudyn threads (bench_cores)
+    steps_per_spin: int | None = None  # a web: WebSystem.solver's steps_per_spin
+    co_rotating: bool | None = None  # a web: WebSystem.solver's co_rotating (None: default)
 
 
 def dumbbell() -> wm.TetherSystem:
@@ -293,13 +295,36 @@ CASES = (
     BenchCase(
         "web_400_nodes_1_spin",
         "401-node square web spinning taut at its centrifugal equilibrium, orbital frame, "
-        "generalised-alpha at 400 steps per spin, one spin period (12.6 s)",
+        "generalised-alpha at 400 steps per spin in co-rotating coordinates (the default), "
+        "one spin period (12.6 s)",
         web_400,
         0.0,
         spins=1.0,
         repeat=1,
         accuracy_window=0.25,
         compare_threads=True,
+    ),
+    BenchCase(
+        "web_400_nodes_1_spin_orbital_frame",
+        "the same run integrated in the orbital frame (co_rotating=False, a Jacobian every "
+        "step): the baseline of the default's co-rotating coordinates",
+        web_400,
+        0.0,
+        spins=1.0,
+        repeat=1,
+        accuracy_window=0.25,
+        co_rotating=False,
+    ),
+    BenchCase(
+        "web_400_nodes_1_orbit_100_steps_per_spin",
+        "the taut 401-node web for one whole orbit (about 450 spins), co-rotating "
+        "generalised-alpha at 100 steps per spin (h = 0.125 s; at 25 steps per spin the "
+        "net collapsed after 4965 s, a large-step artefact)",
+        web_400,
+        1.0,
+        repeat=1,
+        accuracy_window=0.25,
+        steps_per_spin=100,
     ),
     BenchCase(
         "web_400_nodes_4_robots_0.02_spin",
@@ -315,13 +340,34 @@ CASES = (
     BenchCase(
         "web_400_nodes_4_robots_1_spin",
         "the same web with 4 robots crawling, one spin with the slack web's default solver: "
-        "generalised-alpha (spectral radius 0, 800 steps per spin) with the threads' "
-        "active set (webmbs.engine.slack)",
+        "generalised-alpha (spectral radius 0, 800 steps per spin, co-rotating) with the "
+        "threads' active set (webmbs.engine.slack)",
         lambda: web_400(4),
         0.0,
         spins=1.0,
         slack=True,
         repeat=1,
+    ),
+    BenchCase(
+        "web_400_nodes_4_robots_1_spin_orbital_frame",
+        "the same robot run integrated in the orbital frame (co_rotating=False): the "
+        "baseline of the default's co-rotating coordinates",
+        lambda: web_400(4),
+        0.0,
+        spins=1.0,
+        slack=True,
+        repeat=1,
+        co_rotating=False,
+    ),
+    BenchCase(
+        "web_400_nodes_4_robots_1_spin_200_steps",
+        "the robot run, co-rotating, at 200 steps per spin (4 times the default's step)",
+        lambda: web_400(4),
+        0.0,
+        spins=1.0,
+        slack=True,
+        repeat=1,
+        steps_per_spin=200,
     ),
     *(_robot_case(n, explicit=True) for n in (0, 1, 4, 16)),
     *(_robot_case(n, explicit=False) for n in (0, 1, 4, 16)),
@@ -343,18 +389,31 @@ def _scipy_baseline(sim_time: float) -> float:
 
 def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     """Best of ``repeat`` runs of one case, with the scipy baseline of the same duration."""
+    from webmbs.web import WebSystem
+
     model = case.build()
-    if case.spins is None and case.steps is None:  # a tether: default solver, orbits
+    if not isinstance(model, WebSystem):  # a tether: default solver, orbits
         spin_period = None
         sim = wm.Simulation(model, frame=case.frame)
         duration = case.orbits * sim.orbit_period
-    else:  # a web: its own solver, a time in spin periods
+    else:  # a web: its own solver, a time in spin periods (or orbits, or steps)
         spin_period = model.spin_period
-        solver = model.solver(case.frame, slack=case.slack, explicit=case.explicit)
+        solver = model.solver(
+            case.frame,
+            case.steps_per_spin,
+            slack=case.slack,
+            explicit=case.explicit,
+            co_rotating=case.co_rotating,
+        )
         if case.steps is not None:  # one sample at the end of a fixed number of steps
             solver = dataclasses.replace(solver, output_interval=case.steps * solver.step)
         sim = wm.Simulation(model, frame=case.frame, solver=solver)
-        duration = case.spins * spin_period if case.steps is None else case.steps * solver.step
+        if case.steps is not None:
+            duration = case.steps * solver.step
+        elif case.spins is not None:
+            duration = case.spins * spin_period
+        else:
+            duration = case.orbits * sim.orbit_period
     repeat = repeat if case.repeat is None else min(repeat, case.repeat)
     rss_before = _rss_mb()
     best = None
