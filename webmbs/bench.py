@@ -389,10 +389,9 @@ def _scipy_baseline(sim_time: float) -> float:
 
 def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     """Best of ``repeat`` runs of one case, with the scipy baseline of the same duration."""
-    from webmbs.web import WebSystem
-
     model = case.build()
-    if not isinstance(model, WebSystem):  # a tether: default solver, orbits
+    is_web = case.spins is not None or case.steps is not None or case.steps_per_spin is not None
+    if not is_web:  # a tether: default solver, orbits
         spin_period = None
         sim = wm.Simulation(model, frame=case.frame)
         duration = case.orbits * sim.orbit_period

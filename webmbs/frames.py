@@ -40,6 +40,18 @@ def lvlh_basis(r: np.ndarray, v_: np.ndarray) -> np.ndarray:
     return np.stack([x, y, z], axis=-1)
 
 
+def _rz(angle: np.ndarray) -> np.ndarray:
+    """Rotations about z by ``angle`` [rad], shape (..., 3, 3)."""
+    c, s = np.cos(angle), np.sin(angle)
+    rz = np.zeros((*np.shape(angle), 3, 3))
+    rz[..., 0, 0] = c
+    rz[..., 0, 1] = -s
+    rz[..., 1, 0] = s
+    rz[..., 1, 1] = c
+    rz[..., 2, 2] = 1.0
+    return rz
+
+
 @dataclass(frozen=True)
 class InertialFrame:
     """Earth-centred inertial coordinates: the state is the absolute position and velocity."""
@@ -128,15 +140,7 @@ class OrbitalFrame:
 
     def _rotation(self, t: np.ndarray) -> np.ndarray:
         """Inertial-from-frame rotation at times t, shape (..., 3, 3)."""
-        ang = self.mean_motion * np.asarray(t, dtype=float)
-        c, s = np.cos(ang), np.sin(ang)
-        rz = np.zeros((*np.shape(ang), 3, 3))
-        rz[..., 0, 0] = c
-        rz[..., 0, 1] = -s
-        rz[..., 1, 0] = s
-        rz[..., 1, 1] = c
-        rz[..., 2, 2] = 1.0
-        return self.basis @ rz
+        return self.basis @ _rz(self.mean_motion * np.asarray(t, dtype=float))
 
     def to_inertial(
         self, t: np.ndarray, q: np.ndarray, qd: np.ndarray
@@ -209,18 +213,6 @@ class OrbitalFrame:
             "rotation": rot @ np.asarray(bodies["rotation"], dtype=float),
             "angular_velocity": (rot @ omega[..., None])[..., 0],
         }
-
-
-def _rz(angle: np.ndarray) -> np.ndarray:
-    """Rotations about z by ``angle`` [rad], shape (..., 3, 3)."""
-    c, s = np.cos(angle), np.sin(angle)
-    rz = np.zeros((*np.shape(angle), 3, 3))
-    rz[..., 0, 0] = c
-    rz[..., 0, 1] = -s
-    rz[..., 1, 0] = s
-    rz[..., 1, 1] = c
-    rz[..., 2, 2] = 1.0
-    return rz
 
 
 def axis_basis(axis: np.ndarray) -> np.ndarray:
