@@ -72,3 +72,25 @@ def test_study_cases_are_listed_and_selected_by_name():
     assert "web_400_nodes_1_spin" in compared
     assert "web_10001_nodes_10_steps_implicit" in compared
     assert "web_1025_nodes_200_steps_rk44" in compared
+
+
+def test_web_cases_take_steps_per_spin_and_co_rotation():
+    """A web row may set WebSystem.solver's steps per spin and co-rotation, and a web with
+    robots (not a WebSystem) is still run as a web, by spin periods."""
+    web = bench._web(2, 0)
+    plain = bench.BenchCase(
+        "tiny_web_orbital",
+        "",
+        lambda: web,
+        0.0,
+        spins=0.05,
+        steps_per_spin=100,
+        co_rotating=False,
+    )
+    row = bench.run_case(plain, repeat=1)
+    assert row["step_s"] == pytest.approx(web.spin_period / 100)
+    assert row["sim_time_s"] == pytest.approx(0.05 * web.spin_period, rel=0.05)
+    robots = bench.BenchCase(
+        "tiny_robot_web", "", lambda: bench._web(2, 1), 0.0, spins=0.02, slack=True
+    )
+    assert bench.run_case(robots, repeat=1)["sim_time_s"] > 0.0
