@@ -243,3 +243,32 @@ def test_simulation_run_releases_its_system(monkeypatch):
     )
     assert res.complete
     assert len(seen) == 1 and seen[0].mbs is None
+
+
+def test_a_run_whose_implicit_step_keeps_being_cut_stops_with_its_results(monkeypatch):
+    """Generalised-alpha halves its step when Newton fails; when its last ``max_cut_steps``
+    steps average below h / CUT_STEP_RATIO the run ends with a sentence and the samples so
+    far. Here the 6 x 6 web with four robots at 20 steps per spin has its step halved once
+    (measured), so with the ratio lowered to 1.5 and max_cut_steps=1 that single cut stops
+    it."""
+    import dataclasses
+
+    from webmbs.bench import _web
+
+    integrate_module = __import__("webmbs.engine.integrate", fromlist=["CUT_STEP_RATIO"])
+    web = _web(6, 4)
+    solver = dataclasses.replace(web.solver("orbital", 20, slack=True), max_cut_steps=1)
+    sim = wm.Simulation(web, frame="orbital", solver=solver)
+    full = sim.run(duration=3 * web.spin_period)
+    assert full.complete  # the cut alone does not stop it at the default ratio
+    monkeypatch.setattr(integrate_module, "CUT_STEP_RATIO", 1.5)
+    res = sim.run(duration=3 * web.spin_period, raise_on_failure=False)
+    assert not res.complete
+    assert "below h / 1.5" in res.status and "max_cut_steps" in res.status
+    assert 0.0 < res.time[-1] < 3 * web.spin_period
+    assert np.array_equal(res.time, full.time[: len(res.time)])
+
+
+def test_max_cut_steps_is_checked():
+    with pytest.raises(wm.InputError, match="max_cut_steps"):
+        wm.SolverSettings(max_cut_steps=0)

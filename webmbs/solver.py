@@ -75,6 +75,13 @@ class SolverSettings:
             keep its Jacobian across steps. Results are still in the simulation's frame.
         co_rotation_axis: the axis of ``co_rotation_rate``, in the simulation frame's axes
             at t = 0 (a non-zero 3-vector) [-].
+        max_cut_steps: generalised-alpha halves its step when Newton fails; the run stops
+            (results so far kept) once its last ``max_cut_steps`` steps (>= 1) averaged
+            less than ``step / 64``. A collapsing net otherwise drives the step towards
+            1e-8 s: measured on the 401-node web at 25 steps per spin, whose net went slack
+            after 4965 s and crawled on at h / 2048 - h / 4096, one orbit took 448 s of
+            wall time instead of about 12; with the default 2000 the run stops at
+            t = 4971 s, 55 s into it.
     """
 
     method: str = "RK44"
@@ -90,6 +97,7 @@ class SolverSettings:
     jacobian_every_step: bool = False
     co_rotation_rate: float | None = None
     co_rotation_axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    max_cut_steps: int = 2000
 
     def __post_init__(self) -> None:
         v.one_of("method", self.method, METHODS)
@@ -103,6 +111,9 @@ class SolverSettings:
             self,
             "switch_iterations",
             v.integer_at_least("switch_iterations", self.switch_iterations, 1),
+        )
+        object.__setattr__(
+            self, "max_cut_steps", v.integer_at_least("max_cut_steps", self.max_cut_steps, 1)
         )
         if not isinstance(self.jacobian_every_step, bool):
             raise v.InputError(

@@ -9,6 +9,7 @@ far, with a status sentence.
 
 from __future__ import annotations
 
+import collections
 import contextlib
 import io
 import time as _time
@@ -23,6 +24,8 @@ from webmbs.engine.builder import BuiltSystem
 from webmbs.frames import CoRotatingFrame
 from webmbs.model.network import BREAK_PREFIX
 from webmbs.solver import SolverSettings
+
+CUT_STEP_RATIO = 64  # a step below h / 64 counts towards SolverSettings.max_cut_steps
 
 # monitor(t, positions, velocities, latest body samples, cut times so far) -> None, or a
 # Stop: why the run must end, and whether that is a divergence (blow-up)
@@ -354,7 +357,21 @@ def integrate(
     interval = per_chunk * h
     next_sample = [interval]
 
+    recent = collections.deque(maxlen=solver.max_cut_steps)  # the last steps' sizes [s]
+
     def sampler(t: float) -> bool:
+        recent.append(built.step_size)
+        n_recent = len(recent)
+        if n_recent == recent.maxlen and sum(recent) < n_recent * h / CUT_STEP_RATIO:
+            ended["diverged"] = False
+            ended["status"] = (
+                f"stopped at t = {t:.6g} s: the implicit solver's last {n_recent} steps "
+                f"averaged {sum(recent) / n_recent:.3g} s, below h / {CUT_STEP_RATIO} = "
+                f"{h / CUT_STEP_RATIO:.3g} s: Newton keeps failing and the step keeps being "
+                "cut; the structure is collapsing or the step is too large for it "
+                "(max_cut_steps)"
+            )
+            return False
         # half a step of slack: Exudyn's clock is a sum of steps and drifts from k h by
         # round-off (5e-9 s after 10 000 steps of 0.55 s)
         if t < next_sample[0] - 0.5 * h or t > end_time - 0.5 * h:
