@@ -358,15 +358,20 @@ def integrate(
     next_sample = [interval]
 
     recent = collections.deque(maxlen=solver.max_cut_steps)  # the last steps' sizes [s]
+    recent_sum = [0.0]  # their sum, kept as it goes (no O(max_cut_steps) work per step)
 
     def sampler(t: float) -> bool:
-        recent.append(built.step_size)
         n_recent = len(recent)
-        if n_recent == recent.maxlen and sum(recent) < n_recent * h / CUT_STEP_RATIO:
+        if n_recent == recent.maxlen:
+            recent_sum[0] -= recent[0]
+        recent.append(built.step_size)
+        recent_sum[0] += built.step_size
+        n_recent = len(recent)
+        if n_recent == recent.maxlen and recent_sum[0] < n_recent * h / CUT_STEP_RATIO:
             ended["diverged"] = False
             ended["status"] = (
                 f"stopped at t = {t:.6g} s: the implicit solver's last {n_recent} steps "
-                f"averaged {sum(recent) / n_recent:.3g} s, below h / {CUT_STEP_RATIO} = "
+                f"averaged {recent_sum[0] / n_recent:.3g} s, below h / {CUT_STEP_RATIO} = "
                 f"{h / CUT_STEP_RATIO:.3g} s: Newton keeps failing and the step keeps being "
                 "cut; the structure is collapsing or the step is too large for it "
                 "(max_cut_steps)"
