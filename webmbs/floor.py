@@ -16,7 +16,7 @@ alike):
   (``ObjectConnectorGravity``, mass0 = 1, mass1 = m);
 * orbital frame (rotating at n = sqrt(mu / R0^3) about z, origin on the reference orbit):
   the same gravity with c = (-R0, 0, 0), plus the ``ObjectGenericODE2`` frame terms
-  ``f - K u - D u'`` of ``builder._frame_triplets``: K = -m n^2 diag(1, 1, 0),
+  ``f - K u - D u'`` of ``frame_terms.frame_triplets``: K = -m n^2 diag(1, 1, 0),
   f = m n^2 (q_ref_x + R0, q_ref_y, 0), D[x, y] = -2 m n, D[y, x] = +2 m n, i.e. the
   centrifugal load m n^2 (x + R0, y, 0) and the Coriolis load 2 m n (y', -x', 0);
 * Hill frame: no gravity connectors; K = m n^2 diag(-3, 0, 1), f = -K q_ref and the same
@@ -132,7 +132,7 @@ class FloorModel:
 
     def _frame_terms(self) -> np.ndarray:
         """Per node: K_xx, K_yy, K_zz [N/m], D_xy, D_yx [N s/m], f_x, f_y, f_z [N] of the
-        frame's ObjectGenericODE2, computed as ``builder._frame_triplets`` does, shape
+        frame's ObjectGenericODE2, computed as ``frame_terms.frame_triplets`` does, shape
         (n, 8) (zeros in the inertial frame)."""
         m, n, ref = self.masses, self.mean_motion, self.reference
         out = np.zeros((len(m), 8))

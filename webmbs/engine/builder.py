@@ -29,6 +29,14 @@ from typing import Any
 import numpy as np
 
 from webmbs.engine._exudyn import CreateSymbolicUserFunction, esym, exu, items
+from webmbs.engine.frame_terms import (
+    add_frame_terms,
+    add_point_source,
+    body_frame_matrices,
+    co_rotating_far_source,
+    co_rotation_hook,
+    sparse_matrix,
+)
 from webmbs.engine.slack import ActiveSetThreads
 from webmbs.errors import InputError
 from webmbs.frames import CoRotatingFrame, InertialFrame, OrbitalFrame
@@ -99,144 +107,6 @@ def _tension_only_force(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping
     return esym.IfThenElse(deltaL > 0, pull, esym.Real(0.0))
 
 
-def _sparse(triplets: list[list[float]], size: int) -> Any:
-    mat = exu.MatrixContainer()
-    mat.SetWithSparseMatrix(triplets, size, size, useDenseMatrix=False)
-    return mat
-
-
-def _frame_triplets(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> tuple:
-    """Stiffness and damping triplets (row, column, value) and the load of the frame terms
-    (see :func:`frame_matrices`)."""
-    co_rotating = isinstance(frame, CoRotatingFrame)
-    n = frame.rate if co_rotating else frame.mean_motion  # the coordinates' rate about z
-    m = np.asarray(masses, dtype=float)
-    size = 3 * len(m)
-    base = 3 * np.arange(len(m))
-    if not co_rotating and frame.linear:  # Hill: 3n^2 x, 0, -n^2 z
-        axes, coef = (0, 2), (-3.0 * n * n, n * n)
-    else:  # centrifugal n^2 (X, Y, 0)
-        axes, coef = (0, 1), (-n * n, -n * n)
-    rows = np.concatenate([base + a for a in axes])
-    values = np.concatenate([c * m for c in coef])
-    k_trip = np.column_stack([rows, rows, values])
-    f = np.zeros(size)
-    f[rows] = -values * np.concatenate([ref[:, a] for a in axes])
-    if not co_rotating and not frame.linear:
-        f[base] += m * n * n * frame.radius  # the centrifugal load of the offset origin
-    d_trip = np.column_stack(  # Coriolis
-        [
-            np.concatenate([base, base + 1]),
-            np.concatenate([base + 1, base]),
-            np.concatenate([-2.0 * m * n, 2.0 * m * n]),
-        ]
-    )
-    return k_trip, d_trip, f.tolist()
-
-
-def frame_matrices(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> tuple:
-    """Stiffness, damping and load of the frame terms for node ``masses`` [kg].
-
-    The object's law is M q'' + D q' + K q = f with q the nodes' *displacements* from their
-    reference coordinates ``ref``, so the part of the load that depends on the reference
-    coordinates goes into f. (Vectorised: the length drives rebuild it every step.)
-    """
-    k_trip, d_trip, load = _frame_triplets(masses, ref, frame)
-    size = 3 * len(masses)
-    return _sparse(k_trip, size), _sparse(d_trip, size), load
-
-
-def body_frame_matrices(mass: float, ref: np.ndarray, frame: OrbitalFrame) -> tuple:
-    """:func:`frame_matrices` of one rigid body's translation: 6 x 6 over its node's
-    coordinates (3 displacements, 3 rotation parameters; the rotation rows are zero)."""
-    k_trip, d_trip, load = _frame_triplets(np.array([mass]), np.reshape(ref, (1, 3)), frame)
-    return _sparse(k_trip, 6), _sparse(d_trip, 6), [*load, 0.0, 0.0, 0.0]
-
-
-def _add_frame_terms(
-    mbs: Any, nodes: list[int], masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame
-) -> list[int]:
-    """Centrifugal + Coriolis (and, for Hill, the linear gravity field): one 3-coordinate
-    ObjectGenericODE2 per node. (One object over all nodes would be exact too, but the
-    implicit solver adds its Jacobian as a dense (3n)^2 block: 92 ms per step at 400
-    nodes, against a few ms with per-node objects.)"""
-    objects = []
-    for i, node in enumerate(nodes):
-        stiffness, damping, load = frame_matrices(masses[i : i + 1], ref[i : i + 1], frame)
-        objects.append(
-            mbs.AddObject(
-                items.ObjectGenericODE2(
-                    nodeNumbers=[node],
-                    massMatrix=_sparse([], 3),  # the mass is in the ObjectMassPoint
-                    stiffnessMatrix=stiffness,
-                    dampingMatrix=damping,
-                    forceVector=load,
-                    visualization=items.VObjectGenericODE2(show=False),
-                )
-            )
-        )
-    return objects
-
-
-FAR_SOURCE_DISTANCE = 1e14  # [m]: see co_rotating_far_source
-
-
-def co_rotating_far_source(frame: CoRotatingFrame, t: float) -> tuple[list[float], float]:
-    """Position [m] and gravitational parameter [m^3/s^2] of a point source that acts as the
-    uniform field ``-a_O = -mu E / R0^3`` (the origin's free fall) at time ``t`` [s].
-
-    The field is uniform, but Exudyn has no load that is uniform over many point masses and
-    can move with time at the cost of one call per step; a source ``D`` = 1e14 m away on the
-    far side of the origin, of strength ``n^2 R0 D^2``, pulls every node by ``m n^2 R0``
-    along ``-E / R0``, with a gradient ``n^2 R0 / D`` that is 1e-7 of the real tide and a
-    rounding of ``x - S`` (ulp 0.016 m at 1e14 m) that moves its magnitude by 3e-16.
-    Updated together with the Earth's position, the two cancel to the tidal field exactly
-    where the frozen Earth and frozen uniform term agree."""
-    earth = frame.earth_position(t)
-    far = -earth / frame.radius * FAR_SOURCE_DISTANCE
-    return far.tolist(), frame.mean_motion**2 * frame.radius * FAR_SOURCE_DISTANCE**2
-
-
-def _add_point_source(
-    mbs: Any, attracted: list[tuple[int, float]], position: list[float], mu: float
-) -> tuple[int, list[int]]:
-    """A ground point at ``position`` [m] pulling every (marker, mass) by inverse-square
-    gravity of parameter ``mu`` [m^3/s^2]; returns the ground object and the connectors."""
-    ground = mbs.AddObject(
-        items.ObjectGround(
-            referencePosition=position, visualization=items.VObjectGround(show=False)
-        )
-    )
-    ground_marker = mbs.AddMarker(items.MarkerBodyPosition(bodyNumber=ground))
-    connectors = [
-        mbs.AddObject(
-            items.ObjectConnectorGravity(
-                markerNumbers=[ground_marker, mk],
-                gravitationalConstant=mu,
-                mass0=1.0,
-                mass1=float(mass),
-                visualization=items.VObjectConnectorGravity(show=False),
-            )
-        )
-        for mk, mass in attracted
-    ]
-    return ground, connectors
-
-
-def _co_rotation_hook(built: BuiltSystem, frame: CoRotatingFrame, grounds: list[int]):
-    """The pre-step hook moving the Earth and the far source to where they are at the
-    step's midpoint (second order in the step for their motion, n - W ~ W about z)."""
-    mbs = built.mbs
-    earth, far = grounds
-
-    def hook(t: float) -> None:
-        mid = t + 0.5 * built.step_size
-        mbs.SetObjectParameter(earth, "referencePosition", frame.earth_position(mid).tolist())
-        mbs.SetObjectParameter(far, "referencePosition", co_rotating_far_source(frame, mid)[0])
-
-    return hook
-
-
 def _add_rigid_bodies(
     mbs: Any, network: PointMassNetwork, frame: InertialFrame | OrbitalFrame
 ) -> tuple[list[int], list[int], list[int]]:
@@ -271,7 +141,7 @@ def _add_rigid_bodies(
                 mbs.AddObject(
                     items.ObjectGenericODE2(
                         nodeNumbers=[node],
-                        massMatrix=_sparse([], 6),  # the mass is in the rigid body
+                        massMatrix=sparse_matrix([], 6),  # the mass is in the rigid body
                         stiffnessMatrix=stiffness,
                         dampingMatrix=damping,
                         forceVector=load,
@@ -361,7 +231,7 @@ def _add_torques(
             mbs.AddObject(
                 items.ObjectGenericODE2(
                     nodeNumbers=[stator],
-                    massMatrix=_sparse([[0, 0, tq.counter_inertia]], 1),
+                    massMatrix=sparse_matrix([[0, 0, tq.counter_inertia]], 1),
                     visualization=items.VObjectGenericODE2(show=False),
                 )
             )
@@ -498,12 +368,12 @@ def build(
         if co_rotating:
             sources.append(co_rotating_far_source(frame, 0.0))
         for position, mu in sources:
-            ground, connectors = _add_point_source(mbs, attracted, position, mu)
+            ground, connectors = add_point_source(mbs, attracted, position, mu)
             grounds.append(ground)
             gravity_objects += connectors
     frame_objects = []
     if isinstance(frame, OrbitalFrame | CoRotatingFrame):
-        frame_objects = _add_frame_terms(mbs, nodes, network.masses, q0, frame)
+        frame_objects = add_frame_terms(mbs, nodes, network.masses, q0, frame)
 
     built = BuiltSystem(
         sc,
@@ -577,7 +447,7 @@ def build(
     if runtimes:
         built.pre_step_hooks.append(drive_engine.drive_hook(built, network))
     if co_rotating:
-        built.pre_step_hooks.append(_co_rotation_hook(built, frame, grounds))
+        built.pre_step_hooks.append(co_rotation_hook(built, frame, grounds))
     if built.robots:
         built.pre_step_hooks.append(robot_engine.robot_hook(built))
     return built

@@ -113,7 +113,7 @@ class DriveRuntime:
         ]
         if d.reel is None:
             return
-        from webmbs.engine.builder import _sparse
+        from webmbs.engine.frame_terms import sparse_matrix
 
         self.reel_node = mbs.AddNode(
             items.NodeGenericODE2(
@@ -126,7 +126,7 @@ class DriveRuntime:
         mbs.AddObject(
             items.ObjectGenericODE2(
                 nodeNumbers=[self.reel_node],
-                massMatrix=_sparse([[0, 0, float(d.reel.effective_mass)]], 1),
+                massMatrix=sparse_matrix([[0, 0, float(d.reel.effective_mass)]], 1),
                 visualization=items.VObjectGenericODE2(show=False),
             )
         )
@@ -374,7 +374,7 @@ def drive_hook(built: Any, network: PointMassNetwork):
                 gravity = built.gravity_objects[network.n_nodes + b]
                 mbs.SetObjectParameter(gravity, "mass1", float(bodies[b]))
         if built.frame_objects:
-            from webmbs.engine.builder import frame_matrices
+            from webmbs.engine.frame_terms import frame_matrices
 
             for i in touched_nodes:
                 obj = built.frame_objects[i]
@@ -385,7 +385,7 @@ def drive_hook(built: Any, network: PointMassNetwork):
                 mbs.SetObjectParameter(obj, "dampingMatrix", damping)
                 mbs.SetObjectParameter(obj, "forceVector", load)
         if built.body_frame_objects:
-            from webmbs.engine.builder import body_frame_matrices
+            from webmbs.engine.frame_terms import body_frame_matrices
 
             for b in touched_bodies:
                 obj = built.body_frame_objects[b]
