@@ -123,6 +123,12 @@ class OrbitalFrame:
         """Rotation rate n = sqrt(mu / R0^3) [rad/s]."""
         return float(np.sqrt(self.mu / self.radius**3))
 
+    @property
+    def axes_rate(self) -> float:
+        """The rate of these coordinates' axes about their z [rad/s]: n (the frame terms
+        and robots' Coriolis and centrifugal use it)."""
+        return self.mean_motion
+
     @classmethod
     def for_state(
         cls, r: np.ndarray, v_: np.ndarray, mu: float, *, linear: bool = False
@@ -277,6 +283,12 @@ class CoRotatingFrame:
         return cls(base, axis_basis(axis), rate)
 
     name = "co-rotating"
+    linear = False  # exact gravity, as the base frame
+
+    @property
+    def axes_rate(self) -> float:
+        """The rate of these coordinates' axes about their z [rad/s]: W."""
+        return self.rate
 
     @property
     def mean_motion(self) -> float:

@@ -357,16 +357,16 @@ def build(
     grounds = []
     if not linear:
         if co_rotating:
-            centre = frame.earth_position(0.0).tolist()
+            centre = frame.earth_position(0.0)
         elif isinstance(frame, OrbitalFrame):
             centre = [-frame.radius, 0.0, 0.0]
         else:
             centre = [0.0] * 3
         attracted = list(zip(markers[: network.n_nodes], network.masses, strict=True))
         attracted += list(zip(body_markers, [b.mass for b in network.bodies], strict=True))
-        sources = [(centre, network.mu)]
+        sources = [(list(map(float, centre)), network.mu)]
         if co_rotating:
-            sources.append(co_rotating_far_source(frame, 0.0))
+            sources.append(co_rotating_far_source(frame, centre))
         for position, mu in sources:
             ground, connectors = add_point_source(mbs, attracted, position, mu)
             grounds.append(ground)

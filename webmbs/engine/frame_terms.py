@@ -22,12 +22,11 @@ def sparse_matrix(triplets: list[list[float]], size: int) -> Any:
 def frame_triplets(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> tuple:
     """Stiffness and damping triplets (row, column, value) and the load of the frame terms
     (see :func:`frame_matrices`)."""
-    co_rotating = isinstance(frame, CoRotatingFrame)
-    n = frame.rate if co_rotating else frame.mean_motion  # the coordinates' rate about z
+    n = frame.axes_rate
     m = np.asarray(masses, dtype=float)
     size = 3 * len(m)
     base = 3 * np.arange(len(m))
-    if not co_rotating and frame.linear:  # Hill: 3n^2 x, 0, -n^2 z
+    if frame.linear:  # Hill: 3n^2 x, 0, -n^2 z
         axes, coef = (0, 2), (-3.0 * n * n, n * n)
     else:  # centrifugal n^2 (X, Y, 0)
         axes, coef = (0, 1), (-n * n, -n * n)
@@ -36,7 +35,7 @@ def frame_triplets(masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame) -> 
     k_trip = np.column_stack([rows, rows, values])
     f = np.zeros(size)
     f[rows] = -values * np.concatenate([ref[:, a] for a in axes])
-    if not co_rotating and not frame.linear:
+    if isinstance(frame, OrbitalFrame) and not frame.linear:
         f[base] += m * n * n * frame.radius  # the centrifugal load of the offset origin
     d_trip = np.column_stack(  # Coriolis
         [
@@ -95,9 +94,10 @@ def add_frame_terms(
 FAR_SOURCE_DISTANCE = 1e14  # [m]: see co_rotating_far_source
 
 
-def co_rotating_far_source(frame: CoRotatingFrame, t: float) -> tuple[list[float], float]:
+def co_rotating_far_source(frame: CoRotatingFrame, earth: np.ndarray) -> tuple[list[float], float]:
     """Position [m] and gravitational parameter [m^3/s^2] of a point source that acts as the
-    uniform field ``-a_O = -mu E / R0^3`` (the origin's free fall) at time ``t`` [s].
+    uniform field ``-a_O = -mu E / R0^3`` (the origin's free fall) when the Earth's centre
+    is at ``earth`` = E [m] (:meth:`~webmbs.frames.CoRotatingFrame.earth_position`).
 
     The field is uniform, but Exudyn has no load that is uniform over many point masses and
     can move with time at the cost of one call per step; a source ``D`` = 1e14 m away on the
@@ -106,8 +106,7 @@ def co_rotating_far_source(frame: CoRotatingFrame, t: float) -> tuple[list[float
     rounding of ``x - S`` (ulp 0.016 m at 1e14 m) that moves its magnitude by 3e-16.
     Updated together with the Earth's position, the two cancel to the tidal field exactly
     where the frozen Earth and frozen uniform term agree."""
-    earth = frame.earth_position(t)
-    far = -earth / frame.radius * FAR_SOURCE_DISTANCE
+    far = -np.asarray(earth, dtype=float) / frame.radius * FAR_SOURCE_DISTANCE
     return far.tolist(), frame.mean_motion**2 * frame.radius * FAR_SOURCE_DISTANCE**2
 
 
@@ -144,8 +143,8 @@ def co_rotation_hook(built: Any, frame: CoRotatingFrame, grounds: list[int]):
     earth, far = grounds
 
     def hook(t: float) -> None:
-        mid = t + 0.5 * built.step_size
-        mbs.SetObjectParameter(earth, "referencePosition", frame.earth_position(mid).tolist())
-        mbs.SetObjectParameter(far, "referencePosition", co_rotating_far_source(frame, mid)[0])
+        centre = frame.earth_position(t + 0.5 * built.step_size)
+        mbs.SetObjectParameter(earth, "referencePosition", centre.tolist())
+        mbs.SetObjectParameter(far, "referencePosition", co_rotating_far_source(frame, centre)[0])
 
     return hook

@@ -176,19 +176,18 @@ def _install_pre_step(
     built: BuiltSystem,
     cuts,
     step: float,
-    sampler: Callable[[float], bool] | None = None,
-    cut_times: dict[str, float] | None = None,
-) -> dict[str, float]:
+    sampler: Callable[[float], bool] | None,
+    cut_times: dict[str, float],
+) -> None:
     """One Exudyn pre-step function running the sampler (implicit runs), the hooks (motor
     holds, length drives, robots, co-rotation) and the cut checks, with the time at the
     start of the step (Exudyn passes the end); none when nothing needs it. A hook that
     returns a sentence, or a sampler that returns False, stops the run before the step.
-    Cut times go into ``cut_times`` (a new dict if None), which is returned."""
-    cut_times = {} if cut_times is None else cut_times
+    The cuts' times go into ``cut_times``."""
     holds = list(built.pre_step_hooks)
     cut_hook = _cut_hook(built, cuts, step, cut_times) if cuts else None
     if not holds and cut_hook is None and sampler is None:
-        return cut_times
+        return
     mbs = built.mbs
     state = {"cut_hook": cut_hook}
 
@@ -212,7 +211,6 @@ def _install_pre_step(
         return True
 
     mbs.SetPreStepUserFunction(pre_step)
-    return cut_times
 
 
 def integrate(
@@ -361,9 +359,8 @@ def integrate(
     recent_sum = [0.0]  # their sum, kept as it goes (no O(max_cut_steps) work per step)
 
     def sampler(t: float) -> bool:
-        n_recent = len(recent)
-        if n_recent == recent.maxlen:
-            recent_sum[0] -= recent[0]
+        if len(recent) == recent.maxlen:
+            recent_sum[0] -= recent[0]  # the step the deque is about to drop
         recent.append(built.step_size)
         recent_sum[0] += built.step_size
         n_recent = len(recent)

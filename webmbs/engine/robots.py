@@ -203,12 +203,11 @@ class RobotRuntime:
         damping = _kron(wc, 2.0 * xd * _I3) if xd else None
         stiffness = _kron(wc, xdd * _I3) if xdd else None
         if isinstance(frame, OrbitalFrame | CoRotatingFrame):
-            co_rotating = isinstance(frame, CoRotatingFrame)
-            n = frame.rate if co_rotating else frame.mean_motion  # the coordinates' rate
+            n = frame.axes_rate
             gyro = np.array([[0.0, -2.0 * n, 0.0], [2.0 * n, 0.0, 0.0], [0.0, 0.0, 0.0]])
             field_ = (
                 np.diag([-3.0 * n * n, 0.0, n * n])
-                if not co_rotating and frame.linear
+                if frame.linear
                 else np.diag([-n * n, -n * n, 0.0])
             )
             damping = _kron(ww, gyro) + (0.0 if damping is None else damping)
