@@ -12,10 +12,11 @@ import numpy as np
 import pytest
 
 import webmbs as wm
+from webmbs import engine
 from webmbs.errors import InputError
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
-from slack_threads import REST, SPEED, snap
+from slack_threads import REST, SPEED, snap, snapping_pair
 
 GA = wm.SolverSettings(
     method="GeneralizedAlpha", step=1e-3, output_interval=0.01, spectral_radius=0.0
@@ -66,3 +67,22 @@ def test_active_set_keeps_the_jacobian_pattern():
     assert mbs.GetObjectParameter(obj, "activeConnector")
     assert mbs.GetObjectParameter(obj, "stiffness") == 0.0
     assert mbs.GetObjectParameter(obj, "damping") == 0.0
+
+
+def test_samples_carry_wall_time_and_switch_counts():
+    """Each sample holds the wall time since the run began and the active set's switches
+    so far: none at t = 0, the first (off at the start) by the first sample, the catch and
+    the release around t = 1 s; an explicit run has no active set, hence no counts."""
+    net, frame = snapping_pair()
+    built = engine.build(net, frame, thread_law=GA.engine_thread_law)
+    traj = engine.integrate(built, GA, 2.0)
+    walls, switches = traj.sample_wall_times, traj.sample_switches
+    assert walls.shape == switches.shape == traj.time.shape
+    assert walls[0] == 0.0 and np.all(np.diff(walls) >= 0) and walls[-1] <= traj.wall_time
+    assert switches[0] == 0 and np.all(switches[(traj.time > 0) & (traj.time < 0.95)] == 1)
+    assert np.all(switches[traj.time > 1.1] == 3) and switches[-1] == built.active_set.switches
+    rk = wm.SolverSettings(method="RK44", step=1e-3, output_interval=0.01)
+    built = engine.build(net, frame, thread_law=rk.engine_thread_law)
+    explicit = engine.integrate(built, rk, 0.05)
+    assert explicit.sample_switches is None
+    assert explicit.sample_wall_times.shape == explicit.time.shape

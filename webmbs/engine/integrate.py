@@ -69,6 +69,10 @@ class Trajectory:
         masses: node masses [kg] read back from Exudyn at every sample, (nt, n) (only
             with drives; constant otherwise).
         body_masses: rigid-body masses [kg] at every sample, (nt, b) (only with drives).
+        sample_wall_times: wall-clock time since the integration started at every sample
+            [s], (nt,): where a long run's time went (a start-up transient, a slack phase).
+        sample_switches: the threads' active set (:mod:`webmbs.engine.slack`): threads
+            switched since the start, at every sample, (nt,); None without an active set.
     """
 
     time: np.ndarray
@@ -86,6 +90,8 @@ class Trajectory:
     masses: np.ndarray | None = None
     body_masses: np.ndarray | None = None
     jacobians: int = 0
+    sample_wall_times: np.ndarray | None = None
+    sample_switches: np.ndarray | None = None
 
 
 def _settings(
@@ -310,6 +316,8 @@ def integrate(
     else:
         engine = exu.MainSolverImplicitSecondOrder()
     times, pos, vel = [0.0], [], []
+    walls: list[float] = [0.0]  # wall-clock time [s] since wall0 at every sample
+    switches = [0] if built.active_set is not None else None
     p0, v0 = sample()
     pos.append(p0)
     vel.append(v0)
@@ -318,6 +326,11 @@ def integrate(
     steps = 0
     ended: dict[str, object] = {}  # set when a sample's checks end the run
     cut_times: dict[str, float] = {}
+
+    def note_cost() -> None:
+        walls.append(_time.perf_counter() - wall0)
+        if switches is not None:
+            switches.append(built.active_set.switches)
 
     def take_sample(t: float) -> bool:
         """Store the state at ``t`` [s] and run the checks on it; False ends the run."""
@@ -331,6 +344,7 @@ def integrate(
         times.append(t)
         pos.append(p)
         vel.append(vv)
+        note_cost()
         latest = {k: np.array(v[-1:]) for k, v in body_samples.items() if v}
         if breaker is not None:
             for k in breaker(t, p, vv, latest, cut_times):
@@ -413,6 +427,7 @@ def integrate(
                     times.append(t_stop)
                     pos.append(p)
                     vel.append(vv)
+                    note_cost()
                 status = f"stopped at t = {t_stop:.6g} s: {built.stop_reason[0]}"
                 break
             if not ok:
@@ -447,4 +462,6 @@ def integrate(
         },
         masses=np.array([m for m, _ in mass_samples[:n_good]]) if mass_samples else None,
         body_masses=np.array([b for _, b in mass_samples[:n_good]]) if mass_samples else None,
+        sample_wall_times=np.array(walls[:n_good]),
+        sample_switches=None if switches is None else np.array(switches[:n_good]),
     )
