@@ -4,6 +4,7 @@ assertions: the speed-ups depend on the machine and its load)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -94,3 +95,27 @@ def test_web_cases_take_steps_per_spin_and_co_rotation():
         "tiny_robot_web", "", lambda: bench._web(2, 1), 0.0, spins=0.02, slack=True
     )
     assert bench.run_case(robots, repeat=1)["sim_time_s"] > 0.0
+
+
+def test_startup_steps_time_only_the_last_steps():
+    """A case with start-up steps runs them first and reports the cost of the last
+    ``steps`` only: it fits in the whole wall time, and scaled to an orbit and a spin by
+    their steps; the other rows carry None."""
+    case = bench.BenchCase(
+        "tiny_web_after_startup", "", lambda: bench._web(3, 0), 0.0, steps=20, startup_steps=40
+    )
+    row = bench.run_case(case, repeat=1)
+    assert row["steps"] == 60 and row["sim_time_s"] == pytest.approx(60 * row["step_s"])
+    per_step = row["us_per_step_after_startup"] * 1e-6
+    assert 0.0 < 20 * per_step < row["wall_s"]
+    assert row["wall_per_spin_after_startup_s"] == pytest.approx(
+        per_step * row["spin_period_s"] / row["step_s"], rel=1e-6
+    )
+    assert row["wall_per_orbit_after_startup_s"] > row["wall_per_spin_after_startup_s"]
+    plain = bench.run_case(dataclasses.replace(case, startup_steps=0), repeat=1)
+    assert all(plain[k] is None for k in bench.AFTER_STARTUP_KEYS)
+
+
+def test_startup_steps_must_be_whole_windows():
+    with pytest.raises(ValueError, match="'startup_steps' must be a multiple of 'steps'"):
+        bench.BenchCase("bad", "", lambda: bench._web(3, 0), 0.0, steps=20, startup_steps=30)

@@ -44,6 +44,8 @@ def bench_table(rows: list[dict]) -> str:
         )
         per_spin = r.get("wall_per_spin_s")
         per = f"{r['wall_per_orbit_s']:.4f}" if per_spin is None else f"{per_spin:.1f} per spin"
+        if r.get("wall_per_spin_after_startup_s") is not None:
+            per += f" ({r['wall_per_spin_after_startup_s']:.2g} after start-up)"
         ratio = r.get("step_ratio_vs_floor")
         floor = (
             "n/a"

@@ -59,9 +59,7 @@ def main() -> None:
     solver = model.solver("orbital", args.steps_per_spin, slack=bool(args.robots))
     sim = wm.Simulation(model, frame="orbital", solver=solver)
     duration = (
-        args.spins * model.spin_period
-        if args.spins is not None
-        else args.orbits * sim.orbit_period
+        args.spins * model.spin_period if args.spins is not None else args.orbits * sim.orbit_period
     )
     t0 = time.perf_counter()
     built = engine.build(sim.network, sim.engine_frame, thread_law=solver.engine_thread_law)

@@ -77,6 +77,16 @@ class BenchCase:
     compare_threads: bool = False  # rerun with 2 Exudyn threads (bench_cores)
     steps_per_spin: int | None = None  # a web: WebSystem.solver's steps_per_spin
     co_rotating: bool | None = None  # a web: WebSystem.solver's co_rotating (None: default)
+    # a web run as ``steps``: first this many steps (a multiple of ``steps``), untimed in
+    # ``us_per_step_after_startup``: the cost per step once the start-up's switches are over
+    startup_steps: int = 0
+
+    def __post_init__(self) -> None:
+        if self.startup_steps and (self.steps is None or self.startup_steps % self.steps):
+            raise ValueError(
+                f"bench case {self.name!r}: 'startup_steps' must be a multiple of 'steps' "
+                f"(got {self.startup_steps!r} and {self.steps!r})"
+            )
 
 
 def dumbbell() -> wm.TetherSystem:
@@ -236,6 +246,23 @@ def _scaling_case(divisions: int, explicit: bool) -> BenchCase:
     )
 
 
+def _steady_case(divisions: int) -> BenchCase:
+    """The implicit scaling case past its start-up: 100 steps, then 100 timed ones."""
+    nodes = (divisions + 1) ** 2 + 1
+    return BenchCase(
+        f"web_{nodes}_nodes_100_steps_implicit_after_startup",
+        f"{divisions} x {divisions} reference web ({nodes} nodes) spinning taut, "
+        "generalised-alpha at 400 steps per spin, steps 101-200 "
+        "(us_per_step_after_startup, wall_per_orbit_after_startup_s): the cost of a long "
+        "run, once the first steps' switches of threads near zero strain are over",
+        lambda d=divisions: _web(d, 0),
+        0.0,
+        steps=100,
+        startup_steps=100,
+        repeat=1,
+    )
+
+
 CASES = (
     BenchCase(
         "dumbbell_10_orbits",
@@ -372,6 +399,7 @@ CASES = (
     *(_robot_case(n, explicit=True) for n in (0, 1, 4, 16)),
     *(_robot_case(n, explicit=False) for n in (0, 1, 4, 16)),
     *(_scaling_case(d, explicit) for explicit in (False, True) for d in (9, 31, 99)),
+    *(_steady_case(d) for d in (9, 31, 99)),
 )
 
 
@@ -404,11 +432,11 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
             explicit=case.explicit,
             co_rotating=case.co_rotating,
         )
-        if case.steps is not None:  # one sample at the end of a fixed number of steps
+        if case.steps is not None:  # a sample every ``steps`` steps
             solver = dataclasses.replace(solver, output_interval=case.steps * solver.step)
         sim = wm.Simulation(model, frame=case.frame, solver=solver)
         if case.steps is not None:
-            duration = case.steps * solver.step
+            duration = (case.startup_steps + case.steps) * solver.step
         elif case.spins is not None:
             duration = case.spins * spin_period
         else:
@@ -463,6 +491,7 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     out["within_target"] = (
         None if case.target_wall_s is None else traj.wall_time <= case.target_wall_s
     )
+    out.update(after_startup(case, traj, sim.orbit_period, spin_period))
     out.update(floor_comparison(sim))
     out["ratio_vs_floor"] = None  # measured for the cases with an accuracy window
     if case.accuracy_window is not None and out["step_ratio_vs_floor"] is not None:
@@ -473,6 +502,36 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     if case.compare_threads:
         out.update(thread_comparison(case, sim, duration, traj, repeat))
     return out
+
+
+AFTER_STARTUP_KEYS = (
+    "us_per_step_after_startup",
+    "wall_per_orbit_after_startup_s",
+    "wall_per_spin_after_startup_s",
+)
+
+
+def after_startup(
+    case: BenchCase, traj: engine.Trajectory, orbit_period: float, spin_period: float | None
+) -> dict[str, float | None]:
+    """The cost of the last ``case.steps`` steps of a run with ``startup_steps`` before them:
+    per nominal step [us], and that cost times an orbit's and a spin's steps [s]; None for
+    the other cases."""
+    if not case.startup_steps or len(traj.sample_wall_times) < 3:
+        return dict.fromkeys(AFTER_STARTUP_KEYS)
+    per_step = float(traj.sample_wall_times[-1] - traj.sample_wall_times[-2]) / case.steps
+    step = float(traj.time[-1] - traj.time[-2]) / case.steps
+    return dict(
+        zip(
+            AFTER_STARTUP_KEYS,
+            (
+                1e6 * per_step,
+                per_step * orbit_period / step,
+                None if spin_period is None else per_step * spin_period / step,
+            ),
+            strict=True,
+        )
+    )
 
 
 def _rss_mb() -> float:
