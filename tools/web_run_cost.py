@@ -8,11 +8,13 @@ prints, for every spin period, the wall time and how many threads its active set
 
 python tools/web_run_cost.py --divisions 19 --robots 4 --spins 30      (about 20 min)
 python tools/web_run_cost.py --divisions 99 --steps-per-spin 100 --orbits 1 --json out/x.json
+python tools/web_run_cost.py --divisions 10 --robots 4 --spins 10 --switch-iterations 3
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import time
 from pathlib import Path
@@ -51,12 +53,18 @@ def main() -> None:
     parser.add_argument("--steps-per-spin", type=int, default=None, help="solver default")
     parser.add_argument("--spins", type=float, default=None)
     parser.add_argument("--orbits", type=float, default=None)
+    parser.add_argument("--switch-iterations", type=int, default=None, help="solver default")
+    parser.add_argument("--newton-tolerance", type=float, default=None, help="relative")
     parser.add_argument("--json", type=Path, default=None, help="write the figures here")
     args = parser.parse_args()
     if (args.spins is None) == (args.orbits is None):
         parser.error("give one of --spins and --orbits")
     model = bench._web(args.divisions, args.robots)
     solver = model.solver("orbital", args.steps_per_spin, slack=bool(args.robots))
+    if args.switch_iterations is not None:
+        solver = dataclasses.replace(solver, switch_iterations=args.switch_iterations)
+    if args.newton_tolerance is not None:
+        solver = dataclasses.replace(solver, newton_relative_tolerance=args.newton_tolerance)
     sim = wm.Simulation(model, frame="orbital", solver=solver)
     duration = (
         args.spins * model.spin_period if args.spins is not None else args.orbits * sim.orbit_period
@@ -83,6 +91,7 @@ def main() -> None:
         "jacobians": traj.jacobians,
         "newton_iterations": traj.newton_iterations,
         "status": traj.status,
+        "node_0_end_position_m": traj.positions[-1][0].tolist(),
         "spin_period_s": model.spin_period,
     }
     print(summary)
