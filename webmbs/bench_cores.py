@@ -171,7 +171,7 @@ def run_study_case(case: StudyBenchCase, repeat: int = 1) -> dict[str, Any]:
     gave the same metrics (``workers_identical``). The row holds every key of
     :func:`run_case`'s rows (``wall_s``: the ``workers``-worker study; the floor and thread
     comparisons None)."""
-    from webmbs.bench import BASELINE, _rss_mb, _scipy_baseline
+    from webmbs.bench import AFTER_STARTUP_KEYS, BASELINE, _rss_mb, _scipy_baseline
     from webmbs.web.study import explicit_solver
 
     web, model = _study_model(case)
@@ -235,6 +235,7 @@ def run_study_case(case: StudyBenchCase, repeat: int = 1) -> dict[str, Any]:
         "ratio_vs_floor": None,
         "threads": 1,
         **dict.fromkeys(THREAD_KEYS),
+        **dict.fromkeys(AFTER_STARTUP_KEYS),
         "cases": case.cases,
         "workers": case.workers,
         "wall_1_worker_s": one,
