@@ -5,6 +5,7 @@ rebound against the elastic solution and the slack web's implicit solver against
 
 from __future__ import annotations
 
+import importlib
 import sys
 from pathlib import Path
 
@@ -86,3 +87,22 @@ def test_samples_carry_wall_time_and_switch_counts():
     explicit = engine.integrate(built, rk, 0.05)
     assert explicit.sample_switches is None
     assert explicit.sample_wall_times.shape == explicit.time.shape
+
+
+def test_a_run_whose_samples_would_not_fit_in_memory_is_refused(monkeypatch):
+    """2001 samples of 2 nodes take 192 kB: refused with 300 kB available (twice the samples
+    must fit), before any step, naming output_interval and an interval that fits; with
+    a MB available the same run goes ahead."""
+    integrate_module = importlib.import_module("webmbs.engine.integrate")  # not the function
+    net, frame = snapping_pair()
+    built = engine.build(net, frame, thread_law=GA.engine_thread_law)
+    solver = wm.SolverSettings(
+        method="GeneralizedAlpha", step=1e-3, output_interval=1e-3, spectral_radius=0.0
+    )
+    monkeypatch.setattr(integrate_module, "_available_memory", lambda: 3e5)
+    with pytest.raises(InputError, match=r"'output_interval' 0.001 s: .* 2001 samples") as err:
+        engine.integrate(built, solver, 2.0)
+    longest = float(str(err.value).split("output_interval >= ")[1].split(" s")[0])
+    assert 2 * (2.0 / longest + 1) * 2 * 48 <= 3e5  # the suggestion fits
+    monkeypatch.setattr(integrate_module, "_available_memory", lambda: 1e6)
+    assert engine.integrate(built, solver, 2.0).status == "complete"

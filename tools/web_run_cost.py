@@ -7,7 +7,7 @@ prints, for every spin period, the wall time and how many threads its active set
 (:attr:`webmbs.engine.Trajectory.sample_wall_times`, ``sample_switches``).
 
 python tools/web_run_cost.py --divisions 19 --robots 4 --spins 30      (about 20 min)
-python tools/web_run_cost.py --divisions 99 --steps-per-spin 100 --orbits 1 --json out/x.json
+python tools/web_run_cost.py --divisions 99 --steps-per-spin 100 --samples-per-spin 4 --orbits 1
 python tools/web_run_cost.py --divisions 10 --robots 4 --spins 10 --switch-iterations 3
 """
 
@@ -53,6 +53,7 @@ def main() -> None:
     parser.add_argument("--steps-per-spin", type=int, default=None, help="solver default")
     parser.add_argument("--spins", type=float, default=None)
     parser.add_argument("--orbits", type=float, default=None)
+    parser.add_argument("--samples-per-spin", type=int, default=100, help="stored samples")
     parser.add_argument("--switch-iterations", type=int, default=None, help="solver default")
     parser.add_argument("--newton-tolerance", type=float, default=None, help="relative")
     parser.add_argument("--json", type=Path, default=None, help="write the figures here")
@@ -60,7 +61,12 @@ def main() -> None:
     if (args.spins is None) == (args.orbits is None):
         parser.error("give one of --spins and --orbits")
     model = bench._web(args.divisions, args.robots)
-    solver = model.solver("orbital", args.steps_per_spin, slack=bool(args.robots))
+    solver = model.solver(
+        "orbital",
+        args.steps_per_spin,
+        slack=bool(args.robots),
+        samples_per_spin=args.samples_per_spin,
+    )
     if args.switch_iterations is not None:
         solver = dataclasses.replace(solver, switch_iterations=args.switch_iterations)
     if args.newton_tolerance is not None:
