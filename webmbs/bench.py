@@ -368,7 +368,9 @@ CASES = (
         "web_400_nodes_4_robots_1_spin",
         "the same web with 4 robots crawling, one spin with the slack web's default solver: "
         "generalised-alpha (spectral radius 0, 800 steps per spin, co-rotating) with the "
-        "threads' active set (webmbs.engine.slack)",
+        "threads' active set (webmbs.engine.slack); the first spin only, so wall_per_orbit_s "
+        "is a lower bound: while the robots crawl out a spin costs 10-20 times as much "
+        "(python tools/web_run_cost.py --divisions 19 --robots 4 --spins 30: 1131 s)",
         lambda: web_400(4),
         0.0,
         spins=1.0,
