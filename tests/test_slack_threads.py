@@ -93,16 +93,16 @@ def test_a_run_whose_samples_would_not_fit_in_memory_is_refused(monkeypatch):
     """2001 samples of 2 nodes take 192 kB: refused with 300 kB available (twice the samples
     must fit), before any step, naming output_interval and an interval that fits; with
     a MB available the same run goes ahead."""
-    integrate_module = importlib.import_module("webmbs.engine.integrate")  # not the function
+    sample_memory = importlib.import_module("webmbs.engine.sample_memory")
     net, frame = snapping_pair()
     built = engine.build(net, frame, thread_law=GA.engine_thread_law)
     solver = wm.SolverSettings(
         method="GeneralizedAlpha", step=1e-3, output_interval=1e-3, spectral_radius=0.0
     )
-    monkeypatch.setattr(integrate_module, "_available_memory", lambda: 3e5)
+    monkeypatch.setattr(sample_memory, "_available_memory", lambda: 3e5)
     with pytest.raises(InputError, match=r"'output_interval' 0.001 s: .* 2001 samples") as err:
         engine.integrate(built, solver, 2.0)
     longest = float(str(err.value).split("output_interval >= ")[1].split(" s")[0])
     assert 2 * (2.0 / longest + 1) * 2 * 48 <= 3e5  # the suggestion fits
-    monkeypatch.setattr(integrate_module, "_available_memory", lambda: 1e6)
+    monkeypatch.setattr(sample_memory, "_available_memory", lambda: 1e6)
     assert engine.integrate(built, solver, 2.0).status == "complete"

@@ -12,7 +12,6 @@ from __future__ import annotations
 import collections
 import contextlib
 import io
-import os
 import time as _time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -22,7 +21,7 @@ import numpy as np
 from webmbs.engine import drives as drive_engine
 from webmbs.engine._exudyn import exu
 from webmbs.engine.builder import BuiltSystem
-from webmbs.errors import InputError
+from webmbs.engine.sample_memory import check_sample_memory
 from webmbs.frames import CoRotatingFrame
 from webmbs.model.network import BREAK_PREFIX
 from webmbs.solver import SolverSettings
@@ -44,38 +43,6 @@ class Stop:
 
 # breaker(same arguments) -> segments that broke at this sample (they stop carrying load)
 Breaker = Callable[[float, np.ndarray, np.ndarray, dict, dict], "list[int]"]
-
-
-def _available_memory() -> float:
-    """Memory the process can still take without swapping [bytes]."""
-    try:
-        import psutil  # a dependency of dask.distributed
-
-        return float(psutil.virtual_memory().available)
-    except ImportError:  # pragma: no cover - psutil comes with webmbs's dependencies
-        return float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
-
-
-def check_sample_memory(n_samples: int, n_nodes: int, interval: float) -> None:
-    """Refuse a run whose stored samples would not fit in memory, before it starts.
-
-    Each sample keeps every node's position and velocity (48 bytes a node), and assembling
-    the trajectory copies them once more; so the samples may take at most half the memory
-    available. Measured (issue 7): one orbit of the 10 001-node web at the web solver's
-    100 samples per spin is 45 000 samples, 21.6 GB, and the run was killed by the
-    kernel after 45 minutes with nothing saved.
-    """
-    need = float(n_samples) * n_nodes * 48.0
-    have = _available_memory()
-    if 2.0 * need > have:
-        longest = interval * 4.0 * need / have  # samples in a quarter of the memory
-        raise InputError(
-            f"'output_interval' {interval:.6g} s: the run would store {n_samples} samples "
-            f"of {n_nodes} nodes' positions and velocities ({need / 1e9:.3g} GB, twice that "
-            f"while the trajectory is assembled), but only {have / 1e9:.3g} GB of memory "
-            f"is available; store fewer samples (output_interval >= {longest:.3g} s, or "
-            "fewer samples per spin)"
-        )
 
 
 @dataclass(frozen=True)
@@ -362,7 +329,11 @@ def integrate(
     ended: dict[str, object] = {}  # set when a sample's checks end the run
     cut_times: dict[str, float] = {}
 
-    def note_cost() -> None:
+    def store(t: float, p: np.ndarray, vv: np.ndarray) -> None:
+        """Keep a sample, with the wall time and the switches so far."""
+        times.append(t)
+        pos.append(p)
+        vel.append(vv)
         walls.append(_time.perf_counter() - wall0)
         if switches is not None:
             switches.append(built.active_set.switches)
@@ -376,10 +347,7 @@ def integrate(
                 f"diverged between t = {times[-1]:.6g} s and {t:.6g} s: non-finite state"
             )
             return False
-        times.append(t)
-        pos.append(p)
-        vel.append(vv)
-        note_cost()
+        store(t, p, vv)
         latest = {k: np.array(v[-1:]) for k, v in body_samples.items() if v}
         if breaker is not None:
             for k in breaker(t, p, vv, latest, cut_times):
@@ -459,10 +427,7 @@ def integrate(
                 steps -= 1
                 if t_stop > times[-1]:
                     p, vv = sample(t_stop)
-                    times.append(t_stop)
-                    pos.append(p)
-                    vel.append(vv)
-                    note_cost()
+                    store(t_stop, p, vv)
                 status = f"stopped at t = {t_stop:.6g} s: {built.stop_reason[0]}"
                 break
             if not ok:

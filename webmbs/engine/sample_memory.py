@@ -1,0 +1,39 @@
+"""Refuse, before it starts, a run whose stored samples would not fit in memory."""
+
+from __future__ import annotations
+
+import os
+
+from webmbs.errors import InputError
+
+
+def _available_memory() -> float:
+    """Memory the process can still take without swapping [bytes]."""
+    try:
+        import psutil  # a dependency of dask.distributed
+
+        return float(psutil.virtual_memory().available)
+    except ImportError:  # pragma: no cover - psutil comes with webmbs's dependencies
+        return float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+
+
+def check_sample_memory(n_samples: int, n_nodes: int, interval: float) -> None:
+    """Refuse a run whose stored samples would not fit in memory, before it starts.
+
+    Each sample keeps every node's position and velocity (48 bytes a node), and assembling
+    the trajectory copies them once more; so the samples may take at most half the memory
+    available. Measured (issue 7): one orbit of the 10 001-node web at the web solver's
+    100 samples per spin is 45 000 samples, 21.6 GB, and the run was killed by the
+    kernel after 45 minutes with nothing saved.
+    """
+    need = float(n_samples) * n_nodes * 48.0
+    have = _available_memory()
+    if 2.0 * need > have:
+        longest = interval * 4.0 * need / have  # samples in a quarter of the memory
+        raise InputError(
+            f"'output_interval' {interval:.6g} s: the run would store {n_samples} samples "
+            f"of {n_nodes} nodes' positions and velocities ({need / 1e9:.3g} GB, twice that "
+            f"while the trajectory is assembled), but only {have / 1e9:.3g} GB of memory "
+            f"is available; store fewer samples (output_interval >= {longest:.3g} s, or "
+            "fewer samples per spin)"
+        )
