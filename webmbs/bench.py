@@ -52,8 +52,17 @@ from webmbs.bench_cores import (
     thread_comparison,
 )
 from webmbs.bench_floor import equal_accuracy, floor_comparison
+from webmbs.bench_models import (
+    _deploy_chain,
+    _web,
+    chain20,
+    dumbbell,
+    mmet_spinup,
+    stiff_tether,
+    web_400,
+)
 from webmbs.results import atomic_write
-from webmbs.units import deg, km
+from webmbs.units import deg
 
 BASELINE = "scipy_analytic"
 
@@ -87,116 +96,6 @@ class BenchCase:
                 f"bench case {self.name!r}: 'startup_steps' must be a multiple of 'steps' "
                 f"(got {self.startup_steps!r} and {self.steps!r})"
             )
-
-
-def dumbbell() -> wm.TetherSystem:
-    """10 km, E A = 1e6 N massless tether between two 500 kg end masses, psi0 = 10 deg."""
-    return wm.TetherSystem(
-        orbit=wm.Orbit.circular(altitude=400 * km),
-        tether=wm.Tether(length=10 * km, axial_stiffness=1e6, mass_per_length=0.0),
-        end_a=wm.PointMass(500.0, "lower"),
-        end_b=wm.PointMass(500.0, "upper"),
-        attitude=wm.Attitude(psi=10 * deg),
-    )
-
-
-def stiff_tether() -> wm.TetherSystem:
-    """1 km tether, 100 segments of 10 m, E A = 1e5 N, 3 g/m, 10 kg end masses."""
-    return wm.TetherSystem(
-        orbit=wm.Orbit.circular(altitude=400 * km),
-        tether=wm.Tether(
-            length=1 * km,
-            axial_stiffness=1e5,
-            mass_per_length=3e-3,
-            n_segments=100,
-            damping_ratio=0.05,
-        ),
-        end_a=wm.PointMass(10.0, "lower"),
-        end_b=wm.PointMass(10.0, "upper"),
-        attitude=wm.Attitude(psi=5 * deg),
-    )
-
-
-def chain20() -> wm.TetherSystem:
-    """20 nodes of 1 kg, 1 m apart, k = 100 N/m (the exudyn-notes benchmark chain)."""
-    return wm.TetherSystem(
-        orbit=wm.Orbit.circular(altitude=400 * km),
-        tether=wm.Tether(
-            length=19.0,
-            axial_stiffness=100.0,
-            mass_per_length=1.0,
-            n_segments=19,
-            damping_ratio=0.05,
-        ),
-        end_a=wm.PointMass(0.5, "lower"),
-        end_b=wm.PointMass(0.5, "upper"),
-        attitude=wm.Attitude(psi=10 * deg),
-    )
-
-
-def mmet_spinup() -> wm.MMET:
-    """models/mmet_spinup.py's MMET: 1000 kg facility, 2 x 500 m Dyneema, maxon RE 40 motor
-    with an eclipse switch, spinning at 5 n."""
-    from webmbs.eclipse import Eclipse
-
-    orbit = wm.Orbit.circular(altitude=400 * km)
-    return wm.MMET(
-        orbit=orbit,
-        facility=wm.RigidBody.disc(1000.0, 5.0),
-        tether=wm.Tether.from_material(
-            wm.material("dyneema"), 500.0, diameter=1.5e-3, n_segments=2, damping_ratio=0.1
-        ),
-        payload_a=wm.PointMass(50.0, "payload A"),
-        payload_b=wm.PointMass(50.0, "payload B"),
-        hub_radius=5.0,
-        drive=wm.MotorDrive(
-            wm.motor("re40"),
-            counter_inertia=2000.0,
-            eclipse=Eclipse(sun_direction=(-1.0, 0.2, 0.1)),
-        ),
-        attitude=wm.Attitude(psi_rate=5 * orbit.mean_motion),
-    )
-
-
-def _deploy_chain(reeled: bool) -> wm.TetherSystem:
-    """A 5-segment Dyneema (0.5 mm) chain, 200 kg mother and 20 kg daughter: paid out at
-    l' = 0.25 n l from 1 km (``reeled``), or fixed at 1 km (the baseline of the same run)."""
-    orbit = wm.Orbit.circular(altitude=400 * km)
-    tether = wm.Tether.from_material(
-        wm.material("dyneema"), 10 * km, diameter=0.5e-3, n_segments=5, damping_ratio=0.1
-    )
-    reel = None
-    if reeled:
-        profile = wm.ExponentialLength(length0=1 * km, c=0.25, n=orbit.mean_motion)
-        reel = wm.Reel(1 * km, profile=profile)
-    else:
-        tether = dataclasses.replace(tether, length=1 * km)
-    return wm.TetherSystem(
-        orbit, tether, wm.PointMass(200.0, "mother"), wm.PointMass(20.0, "daughter"), reel=reel
-    )
-
-
-def web_400(n_robots: int = 0):
-    """20 m square Dyneema web (0.5 mm), 19 x 19 cells (401 nodes, 764 threads), 2 kg
-    corners, 10 kg hub, 0.5 rad/s on a 500 km orbit; ``n_robots`` 0.5 kg robots crawling at
-    0.1 m/s from the hub toward the corners (symmetric)."""
-    return _web(19, n_robots)
-
-
-def _web(divisions: int, n_robots: int):
-    from webmbs.model.robots import Robot, with_robots
-    from webmbs.web import graph_route
-    from webmbs.web.reference import reference_web
-
-    web = reference_web(divisions)
-    if not n_robots:
-        return web
-    mesh = web.mesh
-    routes = [graph_route(mesh, mesh.hub, c) for c in mesh.corners]
-    robots = [
-        Robot(f"r{k}", 0.5, routes[k % 4], speed=0.1, acceleration=0.02) for k in range(n_robots)
-    ]
-    return with_robots(web, robots)
 
 
 def _robot_case(n: int, explicit: bool) -> BenchCase:
