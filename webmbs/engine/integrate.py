@@ -235,7 +235,8 @@ def integrate(
     # chunk ends: every output interval, and the last one at the final step
     ends = [*range(per_chunk, n_steps, per_chunk), n_steps]
     end_time = n_steps * h
-    check_sample_memory(len(ends) + 1, built.network.n_nodes, per_chunk * h)
+    interval = per_chunk * h  # between samples [s]
+    check_sample_memory(len(ends) + 1, built.network.n_nodes, interval)
     settings = _settings(
         solver,
         end_time,
@@ -369,7 +370,6 @@ def integrate(
     # per step). A sample is the state at the start of the first step at or after its
     # output time (the same grid, unless Newton halved a step).
     in_step = solver.method != "RK44"
-    interval = per_chunk * h
     next_sample = [interval]
 
     recent = collections.deque(maxlen=solver.max_cut_steps)  # the last steps' sizes [s]
