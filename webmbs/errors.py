@@ -48,3 +48,11 @@ class SimulationError(WebmbsError, RuntimeError):
 
 class DivergenceError(SimulationError):
     """The state became non-finite or left the admissible region (blow-up)."""
+
+
+class WebmbsWarning(UserWarning):
+    """Base class of every warning issued by webmbs."""
+
+
+class AccuracyWarning(WebmbsWarning):
+    """A result may be less accurate than requested (e.g. a loose step or tolerance)."""
