@@ -21,6 +21,16 @@ from webmbs.model.robots import Robot, with_robots
 from webmbs.web import graph_route
 from webmbs.web.reference import reference_web
 
+EPS = np.finfo(float).eps  # 2.2e-16, the relative rounding of one float64 operation
+
+
+def _round_off(n_steps: int, scale: float) -> float:
+    """Worst-case round-off of ``n_steps`` steps on a quantity of size ``scale``: one
+    rounding (eps scale) per step, all of one sign (no cancellation assumed). Two codes
+    that order the same arithmetic differently differ by at most about this much when the
+    dynamics do not amplify errors (independent roundings give sqrt(n_steps) eps scale)."""
+    return n_steps * EPS * scale
+
 
 def _exudyn_rk44(network, frame, step: float, n_steps: int, every: int):
     """webmbs's own RK44 run (symbolic tension-only law) of ``n_steps`` steps of ``step``
@@ -39,27 +49,32 @@ def _ten_segment_tether() -> wm.TetherSystem:
     return dataclasses.replace(system, tether=dataclasses.replace(system.tether, n_segments=10))
 
 
-@pytest.mark.parametrize(
-    ("frame", "tolerance"),
-    [("orbital", 1e-10), ("hill", 1e-10), ("inertial", 1e-6)],
-)
-def test_tether_matches_exudyn_rk44_at_the_same_step(frame, tolerance):
+@pytest.mark.parametrize("frame", ["orbital", "hill", "inertial"])
+def test_tether_matches_exudyn_rk44_at_the_same_step(frame):
     """A 10-segment, 1 km tether over 0.01 orbit (12 826 steps at the axial step
-    h = 0.5 / omega_max = 4.3 ms; the nodes move 0.26 m in the orbital frame). Measured
-    (Exudyn 1.13, numba 0.68): positions differ by 1.0e-13 m (orbital), 9.2e-14 m (Hill),
-    8.3e-8 m (inertial, where coordinates are 7e6 m and 1 ulp is 9.3e-10 m; the nodes move
-    4e5 m). Tolerances: 1e-10 m in the rotating frames (1e-13 of the tether's length, a
-    thousand ulps of 1 km coordinates), 1e-6 m inertially (1.4e-13 of the orbit radius).
-    A wrong load would show at once: the tidal acceleration alone (3 n^2 x, 7e-3 m/s^2 at
-    the tether's ends) moves a node by 10 m in 55 s."""
+    h = 0.5 / omega_max = 4.3 ms; the nodes move 0.26 m in the orbital frame, 4e5 m
+    inertially). The two codes round differently, so the tolerance is round-off relative to
+    the coordinates' size X (max |position|: 498 m in the rotating frames, 6.8e6 m
+    inertially), not an absolute length a given CPU happens to meet: positions within
+    N eps X (one rounding of X per step, all adding up), velocities within omega_max times
+    that (an axial oscillation of that amplitude; the stiff mode turns a coordinate
+    rounding eps X into a velocity error omega_max eps X).
+    Measured (Exudyn 1.13, numba 0.68, AMD EPYC): positions 9.9e-14 m against a bound of
+    1.4e-9 m (orbital), 9.2e-14 m (Hill, same bound), 8.3e-8 m against 1.9e-5 m
+    (inertial, 55 eps X: the sqrt(N) random walk of independent roundings); velocities
+    2.3e-12 and 2.6e-12 m/s against 1.7e-7 m/s, 5.8e-8 m/s against 2.2e-3 m/s. The bound
+    still fails on any wrong load: the tidal acceleration alone (3 n^2 x, 7e-3 m/s^2 at
+    the tether's ends) moves a node by 10 m and changes its speed by 0.4 m/s in 55 s."""
     sim = wm.Simulation(_ten_segment_tether(), frame=frame)
-    step = 0.5 / sim.network.highest_axial_frequency()
+    omega_max = sim.network.highest_axial_frequency()
+    step = 0.5 / omega_max
     n_steps = int(np.ceil(0.01 * sim.orbit_period / step))
     traj, _ = _exudyn_rk44(sim.network, sim.frame, step, n_steps, n_steps)
     floor = floor_integrate(FloorModel.from_simulation(sim), step, n_steps)
     assert floor.steps == n_steps and floor.time[-1] == pytest.approx(traj.time[-1], rel=1e-12)
+    tolerance = _round_off(n_steps, np.abs(traj.positions).max())  # [m]
     assert np.abs(floor.positions - traj.positions).max() <= tolerance
-    assert np.abs(floor.velocities - traj.velocities).max() <= tolerance
+    assert np.abs(floor.velocities - traj.velocities).max() <= omega_max * tolerance
     assert floor.wall_time > 0.0
 
 
@@ -70,8 +85,9 @@ def _web_step(web) -> float:
 def test_taut_reference_web_matches_exudyn_rk44():
     """The 6 x 6 reference web (49 nodes, 84 threads) spinning taut at its centrifugal
     equilibrium, 0.05 spin (2745 steps at the RK44 slack step, 0.23 ms), sampled every 549
-    steps: the nodes move 3.6 m, the two runs differ by 4.5e-14 m (measured; tolerance
-    1e-11 m, a few hundred ulps of 10 m coordinates)."""
+    steps: the nodes move 3.6 m, the two runs differ by 4.5e-14 m (measured, AMD EPYC;
+    16 eps X for coordinates X = 12.6 m) against the worst-case round-off N eps X =
+    7.7e-12 m (see _round_off; the taut web does not amplify errors)."""
     web = reference_web(6)
     sim = wm.Simulation(web, frame="orbital")
     step = _web_step(web)
@@ -80,20 +96,26 @@ def test_taut_reference_web_matches_exudyn_rk44():
     traj, _ = _exudyn_rk44(sim.network, sim.frame, step, n_steps, 549)
     floor = floor_integrate(FloorModel.from_simulation(sim), step, n_steps, 549)
     assert floor.positions.shape == traj.positions.shape == (6, 49, 3)
-    assert np.abs(floor.positions - traj.positions).max() <= 1e-11
+    tolerance = _round_off(n_steps, np.abs(traj.positions).max())  # 7.7e-12 m
+    assert np.abs(floor.positions - traj.positions).max() <= tolerance
 
 
 def test_slack_threads_carry_no_force_in_either():
     """The same web with its hub kicked in-plane at 0.02 m/s: threads go slack and snap
     taut again (one to four slack at every sample, six at the end). Both runs end with the
     same slack threads, which carry exactly zero force in the floor's law and in Exudyn's
-    own connector output, and the taut ones the same tension to 1e-9 N (measured 2.4e-11 N
-    of 8 N).
+    own connector output, and the taut ones the same tension to round-off.
 
-    Snapping threads amplify round-off: nudging one node of the floor by 1e-13 m changes
-    its own trajectory by up to 1.3e-8 m over this run, and floor and Exudyn differ by
-    1.2e-8 m at most (measured) in the same way; tolerance 1e-6 m. (A damper left on
-    while slack, F = c dL_t, differs by millimetres here.)"""
+    Snapping threads amplify round-off, so the tolerances are the worst-case round-off
+    N eps X (see _round_off; X = 12.6 m, the coordinates' size) times the growth measured
+    here: nudging the floor's start by 1e-13 m (36 eps X) at node 10 changes its end
+    positions by 1.5e-6 m (growth 1.5e7) and its thread forces by 2.9e-9 N, 5.8e-10 of
+    the run's peak thread force F = 5.03 N (growth 7.3e4 in relative terms; nodes 0 and
+    24: 1.6e-7 m, 8.9e-10 N and 6.3e-9 m, 3.7e-11 N). Bounds: positions 2e7 N eps X =
+    1.5e-4 m, forces 1e5 N eps F = 3.1e-7 N. Measured (AMD EPYC): 1.2e-8 m and 2.4e-11 N
+    here; 1.23e-9 N on the EPYC machine that failed the former absolute 1e-9 N. Still
+    strict: a damper left on while slack (F = c dL_t) differs by millimetres here, and a
+    1e-6 relative error in the thread stiffness alone moves the forces by 5e-6 N."""
     web = reference_web(6)
     sim = wm.Simulation(web, frame="orbital")
     velocities = np.array(sim.network.velocities)
@@ -103,7 +125,8 @@ def test_slack_threads_carry_no_force_in_either():
     traj, built = _exudyn_rk44(network, sim.frame, step, n_steps, every)
     model = FloorModel.from_network(network, sim.frame)
     floor = floor_integrate(model, step, n_steps, every)
-    assert np.abs(floor.positions - traj.positions).max() <= 1e-6
+    size = np.abs(traj.positions).max()  # X [m]
+    assert np.abs(floor.positions - traj.positions).max() <= 2e7 * _round_off(n_steps, size)
 
     slack_per_sample = [
         int(np.sum(model.segment_forces(p, v) == 0.0))
@@ -121,7 +144,11 @@ def test_slack_threads_carry_no_force_in_either():
     i, j = network.segments.T
     lengths = np.linalg.norm(floor.positions[-1][j] - floor.positions[-1][i], axis=1)
     assert np.all(lengths[slack] < network.rest_lengths[slack])  # slack: shorter than rest
-    assert np.abs(floor_force - exudyn_force).max() <= 1e-9
+    peak = max(
+        model.segment_forces(p, v).max()
+        for p, v in zip(floor.positions, floor.velocities, strict=True)
+    )  # F [N]
+    assert np.abs(floor_force - exudyn_force).max() <= 1e5 * _round_off(n_steps, peak)
 
 
 def test_floor_run_takes_the_rk44_step_and_ends_like_engine_integrate():
