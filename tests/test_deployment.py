@@ -134,8 +134,14 @@ def test_orbital_and_inertial_frames_agree_while_deploying():
         wm.Simulation(system, frame=f, solver=solver).run(duration=600.0)["psi"].values
         for f in ("orbital", "inertial")
     ]
-    # the same RK44 steps in both frames; the inertial coordinates lose ~1e-9 to rounding
-    np.testing.assert_allclose(psi[0], psi[1], atol=1e-7)
+    # The same RK44 steps in both frames: they differ by round-off (halving the step leaves
+    # the difference at 1.2 times, not 1/16). Relative to its scale: the inertial
+    # coordinates (R = 6.8e6 m) are rounded by eps R each step, an angle of eps R / L0 on
+    # the 200 m tether; over N = 6000 steps at most N eps R / L0 = 4.5e-8 rad (measured
+    # 1.3e-10 rad, AMD EPYC).
+    n_steps = round(600.0 / solver.step)
+    scale = ORBIT.semi_major_axis / 200.0  # R / L0, rad per relative rounding of R
+    np.testing.assert_allclose(psi[0], psi[1], rtol=0, atol=n_steps * np.finfo(float).eps * scale)
 
 
 def test_deployment_against_the_lagrangian_reference():

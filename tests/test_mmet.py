@@ -89,12 +89,22 @@ def test_rigid_bodies_in_the_orbital_frame_match_the_inertial_frame(orbit):
         a["tension"].values
     )
     assert np.max(np.abs(b["relative_position"].values - a["relative_position"].values)) < 1e-5
-    assert np.max(np.abs(b["stator_rate"].values - a["stator_rate"].values)) < 1e-12
+    # The stator's rate is integrated by the same arithmetic in both frames: round-off of
+    # N = 15 000 steps on its 0.12 rad/s scale, N eps max|rate| = 4.0e-13 rad/s (measured 0).
+    n_steps = round(60.0 / solver.step)
+    stator_a, stator_b = a["stator_rate"].values, b["stator_rate"].values
+    eps = np.finfo(float).eps
+    assert np.max(np.abs(stator_b - stator_a)) <= n_steps * eps * np.max(np.abs(stator_a))
     # the same angular momentum about the Earth (the one-axis stator's momentum turns with
     # the tilted rotor without a torque, so it is not conserved; it is the same in both),
-    # to the round-off of forming |H| ~ 6e13 kg m^2/s from 7e6 m positions: 1e-13 |H|
+    # to round-off relative to |H| = 6.3e13 kg m^2/s, formed from 7e6 m positions: each
+    # step rounds them by eps, a random walk of sqrt(N) eps |H| over the N steps; bound
+    # 10 sqrt(N) eps |H| = 2.7e-13 |H| = 17 kg m^2/s. Measured 0.75 to 1.14 kg m^2/s
+    # (1.2e-14 to 1.8e-14 |H|, varying run to run here, AMD EPYC); leaving out the stator's
+    # 120 kg m^2/s in one frame would fail it.
     h_a, h_b = a["angular_momentum"].values, b["angular_momentum"].values
-    assert np.max(np.abs(h_b - h_a)) < 1e-13 * np.linalg.norm(h_a[0])
+    bound = 10.0 * np.sqrt(n_steps) * eps * np.linalg.norm(h_a[0])
+    assert np.max(np.abs(h_b - h_a)) < bound
 
 
 def test_drive_rejects_bad_input():
