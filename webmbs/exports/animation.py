@@ -18,7 +18,7 @@ from webmbs.errors import InputError
 from webmbs.exports.snapshot import cube_limits, draw_frame, tension_norm
 from webmbs.exports.topology import Topology, frame_indices, frame_points
 from webmbs.plotting import plt
-from webmbs.results import Results, atomic_path
+from webmbs.results import Results, atomic_path, make_folder
 
 
 def animation_frames(n_samples: int, max_frames: int = 60) -> list[int]:
@@ -66,7 +66,7 @@ def write_animation(
     ax = fig.add_subplot(projection="3d")
     if title:
         fig.suptitle(title, fontsize=10)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    make_folder(path.parent, "'path'")
     writer = PillowWriter(fps=fps)
     try:
         with atomic_path(path) as tmp, writer.saving(fig, str(tmp), dpi):

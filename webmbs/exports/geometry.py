@@ -30,7 +30,7 @@ from trimesh.path.entities import Line
 from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.exports.topology import Topology, frame_indices, frame_points
-from webmbs.results import Results, atomic_write
+from webmbs.results import Results, atomic_write, make_folder
 
 ICOSPHERE_VERTICES = 42  # trimesh.creation.icosphere(subdivisions=1)
 BOX_VERTICES = 8
@@ -159,6 +159,6 @@ def write_geometry(
     else:
         meshes = [g for g in scene.geometry.values() if isinstance(g, trimesh.Trimesh)]
         data = trimesh.util.concatenate(meshes).export(file_type="ply")
-    path.parent.mkdir(parents=True, exist_ok=True)
+    make_folder(path.parent, "'path'")
     atomic_write(path, lambda fh: fh.write(data))
     return path

@@ -26,7 +26,7 @@ import meshio
 import numpy as np
 
 from webmbs.exports.topology import FramePoints, Topology, frame_indices, frame_points
-from webmbs.results import Results, atomic_path, atomic_write
+from webmbs.results import Results, atomic_path, atomic_write, make_folder
 
 
 def frame_mesh(results: Results, topology: Topology, points: FramePoints, k: int) -> meshio.Mesh:
@@ -96,8 +96,7 @@ def write_pvd(
     """
     topo = Topology.of(results, topology)
     points = frame_points(results, topo, coordinates)
-    folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
+    folder = make_folder(folder, "'folder'")
     entries = []
     for k in frame_indices(len(results.time), every, frames):
         fname = f"{name}_{k:05d}.vtu"
