@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from webmbs.engine._exudyn import CreateSymbolicUserFunction, esym, exu, items
+from webmbs.engine.callbacks import call_real
 from webmbs.engine.frame_terms import (
     add_frame_terms,
     add_point_source,
@@ -214,7 +215,7 @@ def _add_torques(
     out = exu.OutputVariableType
     frame = built.frame
     rotating = isinstance(frame, OrbitalFrame)
-    for tq in network.torques:
+    for k, tq in enumerate(network.torques):
         axis = np.asarray(tq.axis, dtype=float)
         axis = axis / np.linalg.norm(axis)
         rotor = body_nodes[tq.body]
@@ -236,7 +237,7 @@ def _add_torques(
                 )
             )
 
-        def value(t: float, _rotor=rotor, _stator=stator, _axis=axis, _tq=tq) -> float:
+        def value(t: float, _rotor=rotor, _stator=stator, _axis=axis, _tq=tq, _k=k) -> float:
             # rotation-vector Lie-group nodes carry the body-axes angular velocity as their
             # last three velocity coordinates (relative to a rotating frame: add its rate)
             omega = np.asarray(mbs.GetNodeOutput(_rotor, out.Coordinates_t))[3:6] @ _axis
@@ -252,7 +253,7 @@ def _add_torques(
                     position = frame.to_inertial(
                         np.array([t]), position[None, None], np.zeros((1, 1, 3))
                     )[0][0, 0]
-            return float(_tq.law(t, omega, position))
+            return call_real(f"motor {_k} torque law", _tq.law, t, t, omega, position)
 
         marker = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=body_objects[tq.body]))
         rotor_load = mbs.AddLoad(

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from webmbs.engine._exudyn import CreateSymbolicUserFunction, esym, exu, items
+from webmbs.engine.callbacks import call_real
 from webmbs.model.network import LengthDrive, PointMassNetwork, segment_damping
 
 _names = itertools.count()  # symbolic variables are named; keep the names unique
@@ -157,9 +158,9 @@ class DriveRuntime:
         profile, or from the drum coordinate (rate held over the step)."""
         d = self.drive
         if d.profile is not None:
-            length = float(d.profile.length(t))
-            secant = (float(d.profile.length(t + h)) - length) / h
-            return length, secant, float(d.profile.rate(t)), float(d.profile.acceleration(t))
+            length, rate, acc = self.profile_state(t)
+            secant = (self._profile("length", t + h) - length) / h
+            return length, secant, rate, acc
         mbs = self.built.mbs
         q = float(np.ravel(mbs.GetNodeOutput(self.reel_node, _OUT.Coordinates))[0])
         qd = float(np.ravel(mbs.GetNodeOutput(self.reel_node, _OUT.Coordinates_t))[0])
@@ -180,7 +181,18 @@ class DriveRuntime:
         """The reel law's force [N], or the exit tension a profile's reel must hold."""
         if self.drive.reel is None:
             return tension
-        return float(self.drive.reel.force(t, length, rate, tension))
+        name = f"drive {self.drive.name!r} reel law"
+        return call_real(name, self.drive.reel.force, t, t, length, rate, tension)
+
+    def _profile(self, what: str, t: float) -> float:
+        """The profile's ``what`` (length [m], rate [m/s] or acceleration [m/s^2]) at ``t``
+        [s], through :func:`~webmbs.engine.callbacks.call_real`."""
+        fn = getattr(self.drive.profile, what)
+        return call_real(f"drive {self.drive.name!r} length profile ({what})", fn, t, t)
+
+    def profile_state(self, t: float) -> tuple[float, float, float]:
+        """(length [m], rate [m/s], acceleration [m/s^2]) of the profile at ``t`` [s]."""
+        return tuple(self._profile(w, t) for w in ("length", "rate", "acceleration"))
 
     def step(self, t: float, h: float, r: np.ndarray, v: np.ndarray) -> str | None:
         """Update the drive at the start of the step [t, t + h] with the chain anchors'
@@ -257,8 +269,7 @@ class DriveRuntime:
         """The drive's state at a sample time ``t`` [s]."""
         d = self.drive
         if d.profile is not None:
-            length, rate = float(d.profile.length(t)), float(d.profile.rate(t))
-            acc = float(d.profile.acceleration(t))
+            length, rate, acc = self.profile_state(t)
         else:
             length, _, rate, _ = self.kinematics(t, 1.0)
             acc = self.acceleration

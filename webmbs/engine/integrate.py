@@ -15,13 +15,17 @@ import io
 import time as _time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from webmbs.engine import drives as drive_engine
 from webmbs.engine._exudyn import exu
 from webmbs.engine.builder import BuiltSystem
+from webmbs.engine.callbacks import CallbackError
+from webmbs.engine.cuts import cut_hook
+from webmbs.engine.recorder import Recorder, Sample, read_sample
 from webmbs.engine.sample_memory import check_sample_memory
+from webmbs.errors import SimulationError
 from webmbs.frames import CoRotatingFrame
 from webmbs.model.network import BREAK_PREFIX
 from webmbs.solver import SolverSettings
@@ -74,6 +78,9 @@ class Trajectory:
             [s], (nt,): where a long run's time went (a start-up transient, a slack phase).
         sample_switches: the threads' active set (:mod:`webmbs.engine.slack`): threads
             switched since the start, at every sample, (nt,); None without an active set.
+        failure: the :class:`~webmbs.engine.callbacks.CallbackError` that stopped the
+            run (a user law raised or returned NaN), or None.
+        interrupted: True if a KeyboardInterrupt (Ctrl-C, or SIGTERM made one) stopped it.
     """
 
     time: np.ndarray
@@ -93,6 +100,8 @@ class Trajectory:
     jacobians: int = 0
     sample_wall_times: np.ndarray | None = None
     sample_switches: np.ndarray | None = None
+    failure: BaseException | None = None
+    interrupted: bool = False
 
 
 def _settings(
@@ -151,73 +160,300 @@ def _settings(
     return s
 
 
-def _cut_hook(built: BuiltSystem, cuts, step: float, cut_times: dict[str, float]):
-    """A pre-step hook that deactivates the segments of each cut when it fires; it
-    reports itself finished (returns True) once the last cut has fired."""
-    mbs = built.mbs
-    pending = list(cuts)
-    idx, ref = built.ode2_index, built.reference
+CHECK_WALL_S = 0.25  # wall time between the state checks inside an output interval [s]
+CHECK_WORK = 80_000  # node-and-segment steps between the checks of an explicit run
+MIN_CHUNK_STEPS = 16  # the fewest steps an explicit chunk holds
+STALL_WALL_S = 10.0  # wall-time window of the implicit solver's step-cut guard [s]
+STALL_MIN_STEPS = 16  # steps that window must hold before it can stop a run
 
-    def hook(t: float) -> bool:
-        state = None
-        for cut in list(pending):
-            if cut.time is not None:
-                fire = t >= cut.time - 1e-9 * step
-            else:
-                if state is None:
-                    q = np.asarray(mbs.systemData.GetODE2Coordinates())
-                    qd = np.asarray(mbs.systemData.GetODE2Coordinates_t())
-                    state = (ref + q[idx], qd[idx])
-                fire = bool(cut.condition(t, *state))
-            if fire:
-                for k in cut.segments:
-                    mbs.SetObjectParameter(built.springs[k], "activeConnector", False)
-                cut_times[cut.name] = float(t)
-                pending.remove(cut)
-        return not pending
 
-    return hook
+@dataclass
+class _Run:
+    """The mutable state of one integration: samples, the last checked good state, and why
+    the run ended (set by the checks, hooks or the solver)."""
+
+    built: BuiltSystem
+    solver: SolverSettings
+    monitor: Monitor | None
+    breaker: Breaker | None
+    recorder: Recorder
+    cut_times: dict[str, float] = field(default_factory=dict)
+    last_good: Sample | None = None
+    status: str | None = None
+    diverged: bool = False
+    failure: BaseException | None = None
+    last_check: float = field(default_factory=_time.perf_counter)
+
+    def end(self, status: str, diverged: bool = False, failure: BaseException | None = None):
+        """Record why the run ends (the first reason wins) and keep the last good state."""
+        if self.status is None:
+            self.status, self.diverged, self.failure = status, diverged, failure
+        good = self.last_good
+        if good is not None and good.time > self.recorder.last_time:
+            self.recorder.store(good)
+
+    def check(self, sample: Sample) -> bool:
+        """Divergence, over-stretch and surface checks on ``sample``; False ends the run.
+        A sample that passes becomes the last good state."""
+        self.last_check = _time.perf_counter()
+        if not sample.finite:
+            last = (self.last_good or self.recorder.samples[-1]).time
+            self.end(
+                f"diverged between t = {last:.6g} s and {sample.time:.6g} s: non-finite state",
+                diverged=True,
+            )
+            return False
+        if self.monitor is not None:
+            stop = self.monitor(
+                sample.time,
+                sample.positions,
+                sample.velocities,
+                sample.latest_bodies,
+                self.cut_times,
+            )
+            if stop is not None:
+                self.end(f"stopped at t = {sample.time:.6g} s: {stop.reason}", stop.diverged)
+                return False
+        self.last_good = sample
+        return True
+
+    def read(self, t: float) -> Sample | None:
+        """The state at ``t`` [s], or None (the run ended) if a user law failed."""
+        try:
+            return read_sample(self.built, t)
+        except CallbackError as exc:
+            self.end(f"stopped at t = {t:.6g} s: {exc}", failure=exc)
+            return None
+
+    def take_sample(self, t: float) -> bool:
+        """Store the state at ``t`` [s] after its checks and breaks; False ends the run."""
+        sample = self.read(t)
+        if sample is None or not self.check(sample):
+            return False
+        self.recorder.store(sample)
+        if self.breaker is not None:
+            p, vv, bodies = sample.positions, sample.velocities, sample.latest_bodies
+            for k in self.breaker(t, p, vv, bodies, self.cut_times):
+                self.built.mbs.SetObjectParameter(self.built.springs[k], "activeConnector", False)
+                self.cut_times[f"{BREAK_PREFIX}{k}"] = t
+        return True
+
+    def check_due(self, t: float) -> bool:
+        """Between samples: check the state once ``CHECK_WALL_S`` of wall time has passed
+        since the last check; False ends the run."""
+        if _time.perf_counter() - self.last_check < CHECK_WALL_S:
+            return True
+        return self.check_now(t)
+
+    def check_now(self, t: float) -> bool:
+        """Read and check the state at ``t`` [s] without storing it; False ends the run."""
+        sample = self.read(t)
+        return sample is not None and self.check(sample)
+
+    def keep_current(self, t: float) -> None:
+        """Make the state at ``t`` [s] the last good one (a hook stops a sound run there)."""
+        with contextlib.suppress(CallbackError):
+            sample = read_sample(self.built, t)
+            if sample.finite:
+                self.last_good = sample
+
+
+def _stall_guard(run: _Run, h: float) -> Callable[[float], bool]:
+    """The implicit solver's step-cut guard, called with every step's start: False (the run
+    ends) once the last ``max_cut_steps`` steps, or the steps of the last ``STALL_WALL_S``
+    of wall time (at least ``STALL_MIN_STEPS``), averaged below h / ``CUT_STEP_RATIO``."""
+    recent = collections.deque(maxlen=run.solver.max_cut_steps)  # the last steps' sizes
+    recent_sum = [0.0]  # their sum, kept as it goes (no O(max_cut_steps) work per step)
+    window: collections.deque = collections.deque()  # (wall time, step size) of recent steps
+    window_sum = [0.0]
+    floor = h / CUT_STEP_RATIO
+
+    def guard(t: float) -> bool:
+        step = run.built.step_size
+        if len(recent) == recent.maxlen:
+            recent_sum[0] -= recent[0]  # the step the deque is about to drop
+        recent.append(step)
+        recent_sum[0] += step
+        now = _time.perf_counter()
+        window.append((now, step))
+        window_sum[0] += step
+        while window and now - window[0][0] > STALL_WALL_S:
+            window_sum[0] -= window.popleft()[1]
+        by_count = len(recent) == recent.maxlen and recent_sum[0] < len(recent) * floor
+        by_wall = (
+            len(window) >= STALL_MIN_STEPS
+            and now - window[0][0] > 0.5 * STALL_WALL_S
+            and window_sum[0] < len(window) * floor
+        )
+        if not (by_count or by_wall):
+            return True
+        n = len(recent) if by_count else len(window)
+        mean = (recent_sum[0] if by_count else window_sum[0]) / n
+        run.end(
+            f"stopped at t = {t:.6g} s: the implicit solver's last {n} steps averaged "
+            f"{mean:.3g} s, below h / {CUT_STEP_RATIO} = {floor:.3g} s: Newton keeps failing "
+            "and the step keeps being cut; the structure is collapsing or the step is too "
+            "large for it (give a smaller 'step', or method 'RK44'; max_cut_steps)"
+        )
+        return False
+
+    return guard
+
+
+def _in_step_sampler(run: _Run, h: float, interval: float, end_time: float):
+    """The implicit solver's sampler, called from the pre-step function with every step's
+    start: the step-cut guard, the samples (the state at the start of the first step at or
+    after each output time) and the checks between them; False ends the run."""
+    guard = _stall_guard(run, h)
+    next_sample = [interval]
+
+    def sampler(t: float) -> bool:
+        if not guard(t):
+            return False
+        # half a step of slack: Exudyn's clock is a sum of steps and drifts from k h by
+        # round-off (5e-9 s after 10 000 steps of 0.55 s)
+        if t > end_time - 0.5 * h:
+            return True  # the end's sample, taken after the run
+        if t < next_sample[0] - 0.5 * h:
+            return run.check_due(t)
+        while next_sample[0] < t + 0.5 * h:
+            next_sample[0] += interval
+        return run.take_sample(t)
+
+    return sampler
 
 
 def _install_pre_step(
-    built: BuiltSystem,
-    cuts,
-    step: float,
-    sampler: Callable[[float], bool] | None,
-    cut_times: dict[str, float],
+    run: _Run, cuts, step: float, sampler: Callable[[float], bool] | None
 ) -> None:
     """One Exudyn pre-step function running the sampler (implicit runs), the hooks (motor
     holds, length drives, robots, co-rotation) and the cut checks, with the time at the
     start of the step (Exudyn passes the end); none when nothing needs it. A hook that
-    returns a sentence, or a sampler that returns False, stops the run before the step.
-    The cuts' times go into ``cut_times``."""
+    returns a sentence, a sampler that returns False, a user callback that fails or a
+    KeyboardInterrupt stops the run before the step. The cuts' times go into
+    ``run.cut_times``."""
+    built = run.built
     holds = list(built.pre_step_hooks)
-    cut_hook = _cut_hook(built, cuts, step, cut_times) if cuts else None
-    if not holds and cut_hook is None and sampler is None:
+    hooks = {"cuts": cut_hook(built, cuts, step, run.cut_times) if cuts else None}
+    if not holds and hooks["cuts"] is None and sampler is None:
         return
-    mbs = built.mbs
-    state = {"cut_hook": cut_hook}
-
     start_of_step = exu.ConfigurationType.StartOfStep
 
-    def pre_step(mbs_, t_end: float) -> bool:
-        # the step's start from Exudyn: after a rejected step it retries a shorter one
-        t = mbs_.systemData.GetTime(start_of_step)
-        built.step_size = t_end - t
+    def steps(t: float) -> bool:
         if sampler is not None and not sampler(t):
             return False
         for hold in holds:
             reason = hold(t)
             if reason:
-                built.stop_reason.append(reason)
+                run.keep_current(t)
+                run.end(f"stopped at t = {t:.6g} s: {reason}")
                 return False
-        if state["cut_hook"] is not None and state["cut_hook"](t):
-            state["cut_hook"] = None
+        if hooks["cuts"] is not None and hooks["cuts"](t):
+            hooks["cuts"] = None
             if not holds and sampler is None:
-                mbs.SetPreStepUserFunction(0)
+                built.mbs.SetPreStepUserFunction(0)
         return True
 
-    mbs.SetPreStepUserFunction(pre_step)
+    def pre_step(mbs_, t_end: float) -> bool:
+        # the step's start from Exudyn: after a rejected step it retries a shorter one
+        t = mbs_.systemData.GetTime(start_of_step)
+        built.step_size = t_end - t
+        try:
+            return steps(t)
+        except CallbackError as exc:
+            run.keep_current(t)
+            run.end(f"stopped at t = {t:.6g} s: {exc}", failure=exc)
+        except KeyboardInterrupt:
+            run.keep_current(t)
+            run.end(f"interrupted at t = {t:.6g} s")
+        except Exception as exc:  # a webmbs hook failed: stop with the cause, not in Exudyn
+            failure = CallbackError("webmbs's pre-step hooks", t, exc)
+            run.end(f"stopped at t = {t:.6g} s: {failure}", failure=failure)
+        return False
+
+    built.mbs.SetPreStepUserFunction(pre_step)
+
+
+def _solver_failed(run: _Run, reason: str) -> None:
+    """Exudyn raised or did not converge: a blow-up if the state it left is non-finite or
+    has a node at the Earth's centre (its gravity connectors then report "length = 0")."""
+    built = run.built
+    frame = built.frame.base if isinstance(built.frame, CoRotatingFrame) else built.frame
+    t_now = float(built.mbs.systemData.GetTime())
+    t = run.last_good.time if run.last_good is not None else run.recorder.last_time
+    try:
+        now = read_sample(built, t_now)
+    except CallbackError:
+        now = None
+    broken = now is not None and not now.finite
+    if now is not None and now.finite:
+        r, _ = frame.to_inertial(np.array([t_now]), now.positions[None], now.velocities[None])
+        broken = bool(np.min(np.linalg.norm(r[0], axis=-1)) < 1.0)
+    if broken:
+        run.end(f"diverged after t = {t:.6g} s: {reason}", diverged=True)
+    else:
+        run.end(f"stopped at t = {t:.6g} s: {reason}")
+
+
+def _chunk_steps(per_chunk: int, built: BuiltSystem) -> int:
+    """Steps per explicit chunk: the output interval's, or fewer so that the state is
+    checked about every ``CHECK_WORK`` node-and-segment steps (about ``CHECK_WALL_S`` of
+    wall time at RK44's measured 3 us per node and step; a count, not a clock, so that the
+    chunks, and Exudyn's clock, are the same on every machine)."""
+    work = built.network.n_nodes + built.network.n_segments
+    return int(min(per_chunk, max(MIN_CHUNK_STEPS, CHECK_WORK // max(work, 1))))
+
+
+def _solve(engine: Any, run: _Run, settings: Any, to_step: int, h: float) -> tuple[bool, str]:
+    """Advance to step ``to_step``; (ok, why not)."""
+    engine.it.endTime = to_step * h
+    try:
+        ok = engine.SolveSteps(run.built.mbs, settings)
+    except Exception as exc:  # Exudyn raises RuntimeError/SolverError on failure
+        return False, str(exc) or type(exc).__name__
+    return bool(ok), "the solver did not converge"
+
+
+def _explicit_loop(engine: Any, run: _Run, settings: Any, n_steps: int, per_chunk: int, h: float):
+    """RK44: chunks to every output time, cut shorter (:func:`_chunk_steps`) to check the
+    state between samples far apart. Returns the steps taken."""
+    done, chunk = 0, _chunk_steps(per_chunk, run.built)
+    while done < n_steps:
+        due = min(n_steps, (done // per_chunk + 1) * per_chunk)
+        to = min(due, done + chunk)
+        ok, reason = _solve(engine, run, settings, to, h)
+        # Exudyn's step index after a chunk is one past the steps it took
+        taken = int(engine.it.currentStepIndex) - 1
+        done += taken
+        if run.status is not None:  # the pre-step refused the next step, which Exudyn counted
+            done -= 1
+            break
+        if not ok:
+            _solver_failed(run, reason)
+            break
+        t = float(engine.it.currentTime)
+        if to == due:
+            if not run.take_sample(t):
+                break
+        elif not run.check_now(t):
+            break
+    return done
+
+
+def _implicit_loop(engine: Any, run: _Run, settings: Any, n_steps: int, h: float) -> int:
+    """Generalised-alpha: one SolveSteps call, sampled from the pre-step function. Returns
+    the steps taken."""
+    ok, reason = _solve(engine, run, settings, n_steps, h)
+    steps = int(engine.it.currentStepIndex) - 1
+    if run.status is not None:  # the pre-step refused the next step
+        # Exudyn has already advanced its clock to the end of the step it refused; the
+        # state is still the one at that step's start
+        return steps - 1
+    if not ok:
+        _solver_failed(run, reason)
+    else:
+        run.take_sample(float(engine.it.currentTime))
+    return steps
 
 
 def integrate(
@@ -228,15 +464,20 @@ def integrate(
     cuts=(),
     breaker: Breaker | None = None,
 ) -> Trajectory:
-    """Integrate ``built`` for ``duration`` [s] with ``solver``; sample every output interval."""
+    """Integrate ``built`` for ``duration`` [s] with ``solver``; sample every output interval.
+
+    The state is also checked between samples, every ``CHECK_WALL_S`` of wall time, so a
+    blow-up between samples far apart stops the run with the last good state kept. A user
+    law that fails stops the run (``Trajectory.failure``); so does a KeyboardInterrupt
+    (status ``"interrupted at t = ..."``). If the very first sample fails, raises
+    :class:`~webmbs.errors.SimulationError` with nothing computed.
+    """
     h = solver.step
     per_chunk = solver.steps_per_output
     n_steps = max(1, int(np.ceil(duration / h - 1e-9)))
-    # chunk ends: every output interval, and the last one at the final step
-    ends = [*range(per_chunk, n_steps, per_chunk), n_steps]
     end_time = n_steps * h
     interval = per_chunk * h  # between samples [s]
-    check_sample_memory(len(ends) + 1, built.network.n_nodes, interval)
+    check_sample_memory(-(-n_steps // per_chunk) + 1, built.network.n_nodes, interval)
     settings = _settings(
         solver,
         end_time,
@@ -256,111 +497,13 @@ def integrate(
         settings.timeIntegration.discontinuous.iterationTolerance = 0.5
         settings.timeIntegration.discontinuous.maxIterations = solver.switch_iterations
         mbs.SetPostNewtonUserFunction(built.active_set)
-    idx = built.ode2_index
-    ref = built.reference
-    co_rotating = built.frame if isinstance(built.frame, CoRotatingFrame) else None
-
-    out = exu.OutputVariableType
-    body_samples: dict[str, list[np.ndarray]] = {
-        "position": [],
-        "velocity": [],
-        "rotation": [],
-        "angular_velocity": [],
-    }
-    torque_samples: dict[str, list[np.ndarray]] = {"torque": [], "stator_rate": []}
-    drive_samples: dict[str, list] = {rt.drive.name: [] for rt in built.drives}
-    mass_samples: list[tuple[np.ndarray, np.ndarray]] = []
-
-    def sample(t: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-        q = np.asarray(mbs.systemData.GetODE2Coordinates())
-        qd = np.asarray(mbs.systemData.GetODE2Coordinates_t())
-        if built.body_nodes:
-            nodes = built.body_nodes
-            body_samples["position"].append(
-                np.array([mbs.GetNodeOutput(b, out.Position) for b in nodes])
-            )
-            body_samples["velocity"].append(
-                np.array([mbs.GetNodeOutput(b, out.Velocity) for b in nodes])
-            )
-            body_samples["rotation"].append(
-                np.array(
-                    [np.reshape(mbs.GetNodeOutput(b, out.RotationMatrix), (3, 3)) for b in nodes]
-                )
-            )
-            body_samples["angular_velocity"].append(
-                np.array([mbs.GetNodeOutput(b, out.AngularVelocity) for b in nodes])
-            )
-        if built.torque_value:
-            torque_samples["torque"].append(np.array([f(t) for f in built.torque_value]))
-            torque_samples["stator_rate"].append(
-                np.array(
-                    [
-                        0.0
-                        if n is None
-                        else float(np.ravel(mbs.GetNodeOutput(n, out.Coordinates_t))[0])
-                        for n in built.stator_nodes
-                    ]
-                )
-            )
-        if built.drives:
-            anchors_r, anchors_v = drive_engine.anchor_kinematics(built, built.network)
-            for rt in built.drives:
-                chain = list(rt.drive.anchors)
-                drive_samples[rt.drive.name].append(
-                    rt.sample(t, anchors_r[chain], anchors_v[chain])
-                )
-            mass_samples.append(drive_engine.engine_masses(built))
-        if co_rotating is not None:  # the simulation's frame, never the engine's
-            return co_rotating.to_base(t, ref + q[idx], qd[idx])
-        return ref + q[idx], qd[idx]
-
-    if solver.method == "RK44":
-        engine = exu.MainSolverExplicit()
-    else:
-        engine = exu.MainSolverImplicitSecondOrder()
-    times, pos, vel = [0.0], [], []
-    walls: list[float] = [0.0]  # wall-clock time [s] since wall0 at every sample
-    switches = [0] if built.active_set is not None else None
-    p0, v0 = sample()
-    pos.append(p0)
-    vel.append(v0)
-    status = "complete"
-    diverged = False
-    steps = 0
-    ended: dict[str, object] = {}  # set when a sample's checks end the run
-    cut_times: dict[str, float] = {}
-
-    def store(t: float, p: np.ndarray, vv: np.ndarray) -> None:
-        """Keep a sample, with the wall time and the switches so far."""
-        times.append(t)
-        pos.append(p)
-        vel.append(vv)
-        walls.append(_time.perf_counter() - wall0)
-        if switches is not None:
-            switches.append(built.active_set.switches)
-
-    def take_sample(t: float) -> bool:
-        """Store the state at ``t`` [s] and run the checks on it; False ends the run."""
-        p, vv = sample(t)
-        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(vv))):
-            ended["diverged"] = True
-            ended["status"] = (
-                f"diverged between t = {times[-1]:.6g} s and {t:.6g} s: non-finite state"
-            )
-            return False
-        store(t, p, vv)
-        latest = {k: np.array(v[-1:]) for k, v in body_samples.items() if v}
-        if breaker is not None:
-            for k in breaker(t, p, vv, latest, cut_times):
-                mbs.SetObjectParameter(built.springs[k], "activeConnector", False)
-                cut_times[f"{BREAK_PREFIX}{k}"] = t
-        if monitor is not None:
-            stop = monitor(t, p, vv, latest, cut_times)
-            if stop is not None:
-                ended["diverged"] = stop.diverged
-                ended["status"] = f"stopped at t = {t:.6g} s: {stop.reason}"
-                return False
-        return True
+    run = _Run(built, solver, monitor, breaker, Recorder(built))
+    try:
+        first = read_sample(built, 0.0)
+    except CallbackError as exc:
+        raise SimulationError(f"simulation stopped at t = 0 s: {exc}") from exc.cause
+    run.recorder.store(first)
+    run.last_good = first
 
     # The implicit solver samples inside one SolveSteps call, from the pre-step function:
     # Exudyn takes a fresh Jacobian at the start of every SolveSteps call, so chunks of one
@@ -370,98 +513,31 @@ def integrate(
     # per step). A sample is the state at the start of the first step at or after its
     # output time (the same grid, unless Newton halved a step).
     in_step = solver.method != "RK44"
-    next_sample = [interval]
-
-    recent = collections.deque(maxlen=solver.max_cut_steps)  # the last steps' sizes [s]
-    recent_sum = [0.0]  # their sum, kept as it goes (no O(max_cut_steps) work per step)
-
-    def sampler(t: float) -> bool:
-        if len(recent) == recent.maxlen:
-            recent_sum[0] -= recent[0]  # the step the deque is about to drop
-        recent.append(built.step_size)
-        recent_sum[0] += built.step_size
-        n_recent = len(recent)
-        if n_recent == recent.maxlen and recent_sum[0] < n_recent * h / CUT_STEP_RATIO:
-            ended["diverged"] = False
-            ended["status"] = (
-                f"stopped at t = {t:.6g} s: the implicit solver's last {n_recent} steps "
-                f"averaged {recent_sum[0] / n_recent:.3g} s, below h / {CUT_STEP_RATIO} = "
-                f"{h / CUT_STEP_RATIO:.3g} s: Newton keeps failing and the step keeps being "
-                "cut; the structure is collapsing or the step is too large for it "
-                "(max_cut_steps)"
-            )
-            return False
-        # half a step of slack: Exudyn's clock is a sum of steps and drifts from k h by
-        # round-off (5e-9 s after 10 000 steps of 0.55 s)
-        if t < next_sample[0] - 0.5 * h or t > end_time - 0.5 * h:
-            return True  # not due, or the end's sample, taken after the run
-        while next_sample[0] < t + 0.5 * h:
-            next_sample[0] += interval
-        return take_sample(t)
-
-    _install_pre_step(built, cuts, h, sampler if in_step else None, cut_times)
-    wall0 = _time.perf_counter()
+    sampler = _in_step_sampler(run, h, interval, end_time) if in_step else None
+    _install_pre_step(run, cuts, h, sampler)
+    engine = exu.MainSolverExplicit() if not in_step else exu.MainSolverImplicitSecondOrder()
     log = io.StringIO()
     with contextlib.redirect_stdout(log):
         engine.InitializeSolver(mbs, settings)
-        for end_step in [n_steps] if in_step else ends:
-            t_end = end_step * h
-            engine.it.endTime = t_end
-            try:
-                ok = engine.SolveSteps(mbs, settings)
-            except Exception as exc:  # Exudyn raises RuntimeError/SolverError on failure
-                ok = False
-                reason = str(exc) or type(exc).__name__
+        try:
+            if in_step:
+                steps = _implicit_loop(engine, run, settings, n_steps, h)
             else:
-                reason = "the solver did not converge"
-            # Exudyn's step index after a chunk is one past the steps it took
-            steps += int(engine.it.currentStepIndex) - 1
-            if ended:  # a sample's checks (in the pre-step) refused the next step
-                steps -= 1
-                status, diverged = str(ended["status"]), bool(ended["diverged"])
-                break
-            if built.stop_reason:  # a hook stopped the run before its next step
-                # Exudyn has already advanced its clock to the end of the step it refused;
-                # the state is still the one at that step's start
-                t_stop = float(engine.it.currentTime) - h
-                steps -= 1
-                if t_stop > times[-1]:
-                    p, vv = sample(t_stop)
-                    store(t_stop, p, vv)
-                status = f"stopped at t = {t_stop:.6g} s: {built.stop_reason[0]}"
-                break
-            if not ok:
-                status = f"stopped at t = {times[-1]:.6g} s: {reason}"
-                break
-            if not take_sample(float(engine.it.currentTime)):
-                status, diverged = str(ended["status"]), bool(ended["diverged"])
-                break
+                steps = _explicit_loop(engine, run, settings, n_steps, per_chunk, h)
+        except KeyboardInterrupt:  # between chunks (inside one, the pre-step catches it)
+            steps = max(int(engine.it.currentStepIndex) - 1, 0)
+            run.end(f"interrupted at t = {run.recorder.last_time:.6g} s")
         with contextlib.suppress(Exception):
             engine.FinalizeSolver(mbs, settings)
-    wall = _time.perf_counter() - wall0
-    n_good = len(times)  # a sample that failed its checks is not kept
     return Trajectory(
-        time=np.array(times),
-        positions=np.array(pos),
-        velocities=np.array(vel),
+        **run.recorder.series(),
         steps=steps,
         newton_iterations=int(getattr(engine.it, "newtonStepsCount", 0)),
         jacobians=int(getattr(engine.it, "newtonJacobiCount", 0)),
-        wall_time=wall,
-        status=status,
-        diverged=diverged,
-        bodies={k: np.array(v[:n_good]) for k, v in body_samples.items() if v},
-        torques={k: np.array(v[:n_good]) for k, v in torque_samples.items() if v},
-        cut_times=dict(cut_times),
-        drives={
-            name: {
-                key: np.array([getattr(s, key) for s in samples[:n_good]])
-                for key in ("length", "rate", "acceleration", "exit_tension", "reel_force")
-            }
-            for name, samples in drive_samples.items()
-        },
-        masses=np.array([m for m, _ in mass_samples[:n_good]]) if mass_samples else None,
-        body_masses=np.array([b for _, b in mass_samples[:n_good]]) if mass_samples else None,
-        sample_wall_times=np.array(walls[:n_good]),
-        sample_switches=None if switches is None else np.array(switches[:n_good]),
+        wall_time=_time.perf_counter() - run.recorder.wall0,
+        status=run.status or "complete",
+        diverged=run.diverged,
+        cut_times=dict(run.cut_times),
+        failure=run.failure,
+        interrupted=(run.status or "").startswith("interrupted"),
     )

@@ -15,6 +15,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from webmbs.errors import InputError
+from webmbs.model.events import SegmentCut
 from webmbs.model.robots import Robot, check_robots
 
 
@@ -87,35 +88,7 @@ class BodyTorque:
     update_interval: float = 0.0
 
 
-CutCondition = Callable[[float, np.ndarray, np.ndarray], bool]
 BREAK_PREFIX = "break segment "  # name of the cut made when segment k breaks: prefix + k
-
-
-@dataclass(frozen=True)
-class SegmentCut:
-    """Segments that stop carrying load during a run: a payload release or a cut.
-
-    The cut happens in the first time step that ends at or after ``time`` [s], or in the
-    first step at whose end ``condition(t, positions, velocities)`` is true (node positions
-    [m] and velocities [m/s] in the simulation frame's coordinates, shape (n, 3)). Checking a
-    condition costs one Python call per step until it fires.
-    """
-
-    name: str
-    segments: tuple[int, ...]
-    time: float | None = None
-    condition: CutCondition | None = None
-
-    def __post_init__(self) -> None:
-        if (self.time is None) == (self.condition is None):
-            raise InputError(
-                f"cut {self.name!r}: give exactly one of 'time' [s] or 'condition' "
-                f"(got time={self.time!r}, condition={self.condition!r})"
-            )
-        if self.time is not None and not (np.isfinite(self.time) and self.time >= 0):
-            raise InputError(f"cut {self.name!r}: 'time' must be >= 0 [s] (got {self.time!r})")
-        if not self.segments:
-            raise InputError(f"cut {self.name!r}: 'segments' must name at least one segment")
 
 
 class ReelLaw(Protocol):
