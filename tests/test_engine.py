@@ -121,14 +121,21 @@ def test_inertial_and_orbital_frames_agree(dumbbell):
 
 
 def test_blow_up_stops_with_partial_results(dumbbell):
-    """An unstable step diverges; the run stops with a clear error and keeps what it had."""
+    """An unstable step diverges; the run stops with a clear error and keeps what it had.
+
+    The equal-mass dumbbell's axial bound is its exact frequency, so omega h = 3.5 is past
+    RK4's stability (|R(3.5 i)| = 3.8 a step) but inside the guard's warning band (it
+    refuses only omega_b h / sqrt(2) > 2.83, certainly unstable for any network)."""
+    omega = dumbbell.network().highest_axial_frequency()
+    step = 3.5 / omega
     sim = wm.Simulation(
         dumbbell,
         frame="inertial",
-        solver=wm.SolverSettings(method="RK44", step=20.0, output_interval=20.0),
+        solver=wm.SolverSettings(method="RK44", step=step, output_interval=10 * step),
     )
-    with pytest.raises(wm.DivergenceError) as err:
-        sim.run(orbits=1.0)
+    with pytest.warns(wm.AccuracyWarning, match="may be beyond RK44's stability"):
+        with pytest.raises(wm.DivergenceError) as err:
+            sim.run(orbits=1.0)
     partial = err.value.partial
     assert "stopped" in str(err.value) or "diverged" in str(err.value)
     assert not partial.complete and 1 <= len(partial.time) < 280

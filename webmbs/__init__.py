@@ -22,17 +22,19 @@ SI units throughout; :mod:`webmbs.units` holds scale constants for readable scri
 from webmbs.constants import EARTH, J2_EARTH, MU_EARTH, R_EARTH, CentralBody
 from webmbs.eclipse import Eclipse
 from webmbs.errors import (
+    AccuracyWarning,
     DivergenceError,
     InputError,
     SimulationError,
     UnknownResultError,
     WebmbsError,
+    WebmbsWarning,
 )
 from webmbs.materials import MATERIALS, Material, material
 from webmbs.model.attitude import Attitude
 from webmbs.model.bodies import PointMass, RigidBody
 from webmbs.model.deployment import Reel, ReelDrum, TensionCommand, ViscousBrake
-from webmbs.model.events import Release
+from webmbs.model.events import EventState, Release
 from webmbs.model.mmet import MMET, ConstantTorque, MotorDrive
 from webmbs.model.network import PointMassNetwork
 from webmbs.model.profiles import ConstantRate, ExponentialLength, LengthFunction, QuinticLength
@@ -54,12 +56,14 @@ __all__ = [
     "MOTORS",
     "MU_EARTH",
     "R_EARTH",
+    "AccuracyWarning",
     "Attitude",
     "CentralBody",
     "ConstantRate",
     "ConstantTorque",
     "DivergenceError",
     "Eclipse",
+    "EventState",
     "ExponentialLength",
     "InputError",
     "LengthFunction",
@@ -86,6 +90,7 @@ __all__ = [
     "UnknownResultError",
     "ViscousBrake",
     "WebmbsError",
+    "WebmbsWarning",
     "default_solver",
     "elements_from_state",
     "material",

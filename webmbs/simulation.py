@@ -11,6 +11,7 @@ The model only describes physics; the frame and the integrator have defaults
 from __future__ import annotations
 
 import math
+import warnings as _warnings
 from collections.abc import Callable
 from dataclasses import asdict
 from typing import Any, Protocol
@@ -19,7 +20,8 @@ import numpy as np
 
 from webmbs import engine
 from webmbs import validators as v
-from webmbs.errors import DivergenceError, InputError, SimulationError
+from webmbs.accuracy import Drift, TimeScales, check_step, drift, energy_scale
+from webmbs.errors import AccuracyWarning, DivergenceError, InputError, SimulationError
 from webmbs.exports.topology import network_topology
 from webmbs.frames import FRAME_NAMES, CoRotatingFrame, InertialFrame, OrbitalFrame, lvlh_basis
 from webmbs.model.network import PointMassNetwork
@@ -33,7 +35,7 @@ from webmbs.outputs import (
     segment_state,
 )
 from webmbs.results import Results, jsonable, software_versions
-from webmbs.solver import SolverSettings, default_solver
+from webmbs.solver import NEAR_CIRCULAR, SolverSettings, default_solver
 
 
 class Model(Protocol):
@@ -101,6 +103,9 @@ class Simulation:
             model.orbit.eccentricity,
             coupling_frequency=self.network.reel_frequency(),
         )
+        self.time_scales = TimeScales.of(
+            self.network, model.orbit.mean_motion, model.orbit.eccentricity
+        )
         if self.solver.co_rotation_rate is not None and frame != "orbital":
             raise InputError(
                 f"co-rotation ('co_rotation_rate') needs frame 'orbital' (got {frame!r})"
@@ -158,6 +163,7 @@ class Simulation:
         if orbits is not None:
             duration = v.positive("orbits", orbits) * self.orbit_period
         duration = v.positive("duration", duration, "s")
+        warnings = self._preflight(duration)
         built = engine.build(
             self.network, self.engine_frame, thread_law=self.solver.engine_thread_law
         )
@@ -180,11 +186,46 @@ class Simulation:
             )
         finally:
             built.release()  # the next run in this process gets a clean heap
-        results = self._results(traj)
+        results = self._results(traj, warnings)
+        if traj.failure is not None:  # a user law failed: always an error, with its cause
+            raise SimulationError(f"simulation {results.status}", partial=results) from (
+                traj.failure.__cause__ or traj.failure
+            )
         if not results.complete and raise_on_failure:
             error = DivergenceError if results.metadata["diverged"] else SimulationError
             raise error(f"simulation {results.status}", partial=results)
         return results
+
+    def _preflight(self, duration: float) -> list[str]:
+        """Refuse a step that cannot resolve the model (:func:`webmbs.accuracy.check_step`)
+        and collect the warnings of a marginal one, and of events past the run's end."""
+        found = check_step(self.solver, self.time_scales)
+        for cut in self.network.cuts:
+            if cut.time is not None and cut.time > duration:
+                found.append(
+                    f"{cut.name} at t = {cut.time:.6g} s is after the run's end "
+                    f"({duration:.6g} s): it will not happen in this run"
+                )
+        for text in found:
+            _warnings.warn(text, AccuracyWarning, stacklevel=3)
+        return found
+
+    def _conservation(self, traj: engine.Trajectory, entries: dict) -> Drift | None:
+        """The Jacobi integral's (circular reference orbit) or the energy's drift per orbit
+        over an unforced run (no motors, drives, robots or cuts; not in the Hill frame,
+        whose linearised field conserves another integral), else None."""
+        net = self.network
+        if self.frame.name == "hill" or net.torques or net.drives or net.robots:
+            return None
+        if traj.cut_times or len(traj.time) < 3:
+            return None
+        circular = self.model.orbit.eccentricity <= NEAR_CIRCULAR
+        quantity = "jacobi" if circular else "energy"
+        n = self.model.orbit.mean_motion
+        scale = energy_scale(net, self.time_scales, n)
+        return drift(
+            traj.time, entries[quantity][0], quantity, scale, self.orbit_period, traj.steps
+        )
 
     def _live_law(self, built: Any) -> Any:
         """The segments' law now (rest lengths follow the length drives)."""
@@ -264,7 +305,7 @@ class Simulation:
             ("time", "xyz"),
         )
 
-    def _results(self, traj: engine.Trajectory) -> Results:
+    def _results(self, traj: engine.Trajectory, warnings: list[str]) -> Results:
         r, vel = self.frame.to_inertial(traj.time, traj.positions, traj.velocities)
         orbit = self.model.orbit
         reference_rate = (
@@ -312,4 +353,20 @@ class Simulation:
         }
         if not math.isfinite(traj.wall_time):
             metadata["wall_time_s"] = None
+        warnings = list(warnings)
+        conservation = self._conservation(traj, entries)
+        metadata["conservation"] = None if conservation is None else asdict(conservation)
+        if conservation is not None and abs(conservation.per_orbit) > conservation.bound:
+            gain = conservation.per_orbit > 0.0
+            if gain or not np.any(self.network.damping > 0.0):
+                text = (
+                    f"the {conservation.quantity} of this unforced run drifts by "
+                    f"{conservation.per_orbit:.3g} of its scale ({conservation.scale:.3g} J) "
+                    f"per orbit, above the bound {conservation.bound:.3g}: the step may be "
+                    "too large for the motion"
+                )
+                _warnings.warn(text, AccuracyWarning, stacklevel=3)
+                warnings.append(text)
+        metadata["warnings"] = warnings
+        metadata["interrupted"] = traj.interrupted
         return Results.from_arrays(traj.time, entries, metadata, traj.status)
