@@ -212,12 +212,12 @@ class Simulation:
 
     def _conservation(self, traj: engine.Trajectory, entries: dict) -> Drift | None:
         """The Jacobi integral's (circular reference orbit) or the energy's drift per orbit
-        over an unforced run (no motors, drives, robots or cuts; not in the Hill frame,
-        whose linearised field conserves another integral), else None."""
+        over a complete, unforced run (no motors, drives, robots or cuts; not in the Hill
+        frame, whose linearised field conserves another integral), else None."""
         net = self.network
         if self.frame.name == "hill" or net.torques or net.drives or net.robots:
             return None
-        if traj.cut_times or len(traj.time) < 3:
+        if traj.cut_times or len(traj.time) < 3 or traj.status != "complete":
             return None
         circular = self.model.orbit.eccentricity <= NEAR_CIRCULAR
         quantity = "jacobi" if circular else "energy"

@@ -15,7 +15,12 @@ Pure numpy, scipy and trimesh (no Exudyn):
   :class:`webmbs.Simulation` runs (it only builds the network; the engine holds Exudyn).
 """
 
-from webmbs.web.equilibrium import EquilibriumError, WebEquilibrium, centrifugal_equilibrium
+from webmbs.web.equilibrium import (
+    EquilibriumError,
+    WebEquilibrium,
+    centrifugal_equilibrium,
+    largest_spin_rate,
+)
 from webmbs.web.export import threads_path, to_trimesh
 from webmbs.web.generators import square_web, triangular_web, web_from_graph
 from webmbs.web.mesh import THREAD_KINDS, WebMesh
@@ -31,6 +36,7 @@ __all__ = [
     "centrifugal_equilibrium",
     "check_topology",
     "graph_route",
+    "largest_spin_rate",
     "path_threads",
     "square_web",
     "threads_path",

@@ -278,6 +278,38 @@ def centrifugal_equilibrium(
     tol = v.positive("tol", tol)
     max_iterations = v.integer_at_least("max_iterations", max_iterations, 1)
     fixed_nodes, masses = _loads(mesh, node_masses, fixed)
+    result, goal, radii, free = _solve(mesh, omega, masses, fixed_nodes, tol, max_iterations)
+    if _collapsed(result, radii, free):
+        limit = largest_spin_rate(mesh, omega, node_masses=node_masses, fixed=fixed_nodes)
+        span = float(np.linalg.norm(result.positions[free], axis=1).max())
+        raise EquilibriumError(
+            f"no taut equilibrium exists at omega = {omega!r} [rad/s]: the solve collapsed "
+            f"the web (farthest free node {span:.3g} m from the hub, "
+            f"{int(result.slack.sum())} of {mesh.n_threads} threads slack); the largest "
+            f"spin rate its threads can carry is about {limit:.4g} rad/s",
+            partial=result,
+        )
+    if result.residual > goal:
+        raise EquilibriumError(
+            f"the web's spin equilibrium did not converge at omega = {omega!r} [rad/s]: force "
+            f"residual {result.residual:.3g} N after {result.iterations} iterations (wanted "
+            f"<= {goal:.3g} N); slack threads {int(result.slack.sum())} of "
+            f"{mesh.n_threads}",
+            partial=result,
+        )
+    return result
+
+
+def _solve(
+    mesh: WebMesh,
+    omega: float,
+    masses: np.ndarray,
+    fixed_nodes: tuple[int, ...],
+    tol: float,
+    max_iterations: int,
+) -> tuple[WebEquilibrium, float, np.ndarray, np.ndarray]:
+    """The energy descent and Newton polish (module docstring): the result, the residual
+    wanted [N], the nodes' rest radii [m] and the free nodes."""
     net = _Net(mesh, masses, omega)
     P = _dof_map(net.rest, fixed_nodes)
     free = np.setdiff1d(np.arange(mesh.n_nodes), fixed_nodes)
@@ -292,7 +324,6 @@ def centrifugal_equilibrium(
     # descend near the equilibrium, short of the energy's round-off; Newton then polishes
     q, iterations = _minimise(net, P, q, max(tol, 1e-6) * scale, max_iterations)
     q, residual, newton = _newton(net, P, free, q, tol * scale, max_iterations)
-    iterations += newton
     u = (P @ q).reshape(-1, 2)
     T, strain, _, _ = net.tension(u)
     result = WebEquilibrium(
@@ -304,17 +335,60 @@ def centrifugal_equilibrium(
         residual=residual,
         masses=masses,
         fixed=fixed_nodes,
-        iterations=iterations,
+        iterations=iterations + newton,
     )
-    if residual > tol * scale:
-        raise EquilibriumError(
-            f"the web's spin equilibrium did not converge at omega = {omega!r} [rad/s]: force "
-            f"residual {residual:.3g} N after {iterations} iterations (wanted "
-            f"<= {tol * scale:.3g} N); slack threads {int(result.slack.sum())} of "
-            f"{mesh.n_threads}",
-            partial=result,
-        )
-    return result
+    return result, tol * scale, radii, free
 
 
-__all__ = ["EquilibriumError", "WebEquilibrium", "centrifugal_equilibrium"]
+def _collapsed(result: WebEquilibrium, radii: np.ndarray, free: np.ndarray) -> bool:
+    """True for a degenerate equilibrium: every thread slack, or the free nodes pulled to
+    within 1e-6 of their rest span from the hub (the trivial, unstable state with all
+    nodes on the axis, which the descent finds when no taut state holds the spin)."""
+    span = float(np.linalg.norm(result.positions[free, :2], axis=1).max())
+    return bool(result.slack.all()) or span < 1e-6 * float(radii[free].max())
+
+
+def _holds(mesh: WebMesh, omega: float, masses: np.ndarray, fixed: tuple[int, ...]) -> bool:
+    """True if ``mesh`` with node ``masses`` [kg] has a converged, taut equilibrium at
+    ``omega`` [rad/s] whose threads stay below their strength (where known)."""
+    result, goal, radii, free = _solve(mesh, omega, masses, fixed, 1e-10, 100)
+    if result.residual > goal or _collapsed(result, radii, free):
+        return False
+    strength = mesh.thread_strength * mesh.thread_area
+    known = np.isfinite(strength)
+    return bool(np.all(result.tensions[known] <= strength[known]))
+
+
+def largest_spin_rate(
+    mesh: WebMesh,
+    omega: float,
+    *,
+    node_masses: Any = None,
+    fixed: Sequence[int | str] | None = None,
+    iterations: int = 12,
+) -> float:
+    """The largest spin rate [rad/s] below ``omega`` at which ``mesh`` has a taut
+    equilibrium with every thread below its strength (where known): bisection in log
+    omega from the uniform-stretch estimate sqrt(sum E A L0 / sum m r^2) (the rate at
+    which linear threads stretched alike can no longer hold the centrifugal load), to
+    2^-``iterations`` of a decade. 0 if none holds down to 1e-6 of that estimate."""
+    fixed_nodes, masses = _loads(mesh, node_masses, fixed)
+    radii = np.linalg.norm(mesh.positions[:, :2], axis=1)
+    estimate = math.sqrt(
+        float((mesh.axial_stiffness * mesh.rest_lengths).sum()) / float(masses @ radii**2)
+    )
+    high = min(float(omega), 2.0 * estimate)
+    low = high
+    while not _holds(mesh, low, masses, fixed_nodes):
+        low /= 10.0
+        if low < 1e-6 * estimate:
+            return 0.0
+    if low == high:
+        return high
+    for _ in range(iterations):
+        mid = math.sqrt(low * high)
+        low, high = (mid, high) if _holds(mesh, mid, masses, fixed_nodes) else (low, mid)
+    return low
+
+
+__all__ = ["EquilibriumError", "WebEquilibrium", "centrifugal_equilibrium", "largest_spin_rate"]
