@@ -14,8 +14,11 @@
 with ``name, quantity, measured, reference, rel_error, tolerance, passed``. ``bench`` JSON
 lists one object per case with ``name, wall_s, sim_time_s, steps, real_time_factor,
 ratio_vs_scipy_analytic``. Bad input (an unknown parameter, a value of the wrong type, an
-unreadable file) prints ``webmbs: error: ...`` and exits with status 2; a run that stops
-early saves what it computed and exits with status 1.
+unreadable file, a model script that fails: its own ``file:line`` and exception) and OS
+errors (a read-only or full disk, an ``--out`` that is a file: the path) print one line
+``webmbs: error: ...`` and exit with status 2; a run that stops early saves what it
+computed and exits with status 1; Ctrl-C or SIGTERM prints one line and exits with status
+130 (``webmbs run`` first saves the results so far, status ``interrupted ...``).
 
 ``webmbs run`` takes a model script that follows :mod:`webmbs.modelscript` (``PARAMETERS``
 and ``build(params)``). It loads the script with :func:`webmbs.loading.load_script`, applies
@@ -29,11 +32,14 @@ last frame), and with ``--gif`` ``NAME.gif``.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import signal
 import sys
+import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -41,6 +47,8 @@ from webmbs.errors import InputError, SimulationError, WebmbsError
 from webmbs.modelscript import ModelScript, resolve_parameters
 
 EXPORT_FORMATS = ("pvd", "glb", "ply", "png", "gif")
+#: the exit status of a command stopped by Ctrl-C or SIGTERM (128 + SIGINT)
+INTERRUPTED = 130
 
 
 class ProgressBar:
@@ -53,8 +61,10 @@ class ProgressBar:
         self.start = time.perf_counter()
         self.last = -1.0
         self.ended = False
+        self.t = 0.0  # the last time drawn or reported [s]
 
     def __call__(self, t: float, duration: float) -> None:
+        self.t = t
         now = time.perf_counter()
         done = min(max(t / duration, 0.0), 1.0) if duration > 0 else 1.0
         if done < 1.0 and now - self.last < 0.1:
@@ -122,43 +132,25 @@ def _demo(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from webmbs.results import Results
+    from webmbs.results import make_folder
 
     script = ModelScript.load(args.model)
-    params = resolve_parameters(script.parameters, args.param or ())
-    sim, default_duration = script.build(params)
-    if args.t_end is not None:
-        duration = args.t_end
-    elif args.orbits is not None:
-        duration = args.orbits * sim.orbit_period
-    else:
-        duration = default_duration
-    if not (math.isfinite(duration) and duration > 0):
-        raise InputError(f"the run's duration must be > 0 [s] (got {duration!r})")
+    overrides = args.param or ()
+    params = resolve_parameters(script.parameters, overrides)
+    out = make_folder(args.out, "'--out'")  # before the run, not after it
+    sim, default_duration = script.build(params, overrides)
+    duration = _duration(args, sim.orbit_period, default_duration)
     name = script.path.stem
-    bar = ProgressBar(name) if not args.no_progress else None
-    res = sim.run(duration, raise_on_failure=False, progress=bar)
-    if bar is not None:
-        bar.close(float(res.time[-1]), duration)
-    script_meta = {
-        "path": str(script.path),
-        "name": name,
-        "duration_s": duration,
-        "parameters": {
-            key: {"value": params[key], "unit": unit, "description": desc}
-            for key, (_, unit, desc) in script.parameters.items()
-        },
-        "overrides": list(args.param or ()),
-    }
-    res = Results(
-        time=res.time,
-        series=res.series,
-        metadata={**res.metadata, "script": script_meta},
-        status=res.status,
-    )
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    res = _interrupted(_simulate(sim, duration, name, args.no_progress))
+    res = _with_script(res, script, params, duration, overrides)
     written = [res.save(out / f"{name}.npz")]
+    if res.status.startswith("interrupted"):
+        print(
+            f"webmbs: interrupted at t = {res.time[-1]:.6g} of {duration:.6g} s; saved "
+            f"{len(res.time)} samples to {str(written[0])!r}",
+            file=sys.stderr,
+        )
+        return INTERRUPTED
     if not args.no_exports:
         written += _write_products(res, out, name, args.every, args.gif)
     print(
@@ -168,6 +160,72 @@ def _run(args: argparse.Namespace) -> int:
     )
     print("wrote " + ", ".join(str(p) for p in written))
     return 0 if res.complete else 1
+
+
+def _duration(args: argparse.Namespace, orbit_period: float, default: float) -> float:
+    """``--t-end``, ``--orbits`` periods, or the script's default [s]."""
+    if args.t_end is not None:
+        duration = args.t_end
+    elif args.orbits is not None:
+        duration = args.orbits * orbit_period
+    else:
+        duration = default
+    if not (math.isfinite(duration) and duration > 0):
+        raise InputError(f"the run's duration must be > 0 [s] (got {duration!r})")
+    return duration
+
+
+def _simulate(sim: Any, duration: float, name: str, quiet: bool) -> Any:
+    """Run with a progress bar; the results so far if the run stops early or is
+    interrupted (the engine returns them with status ``interrupted ...``)."""
+    bar = ProgressBar(name) if not quiet else None
+    try:
+        res = sim.run(duration, raise_on_failure=False, progress=bar)
+    except SimulationError as exc:
+        res = exc.partial
+        if res is None:
+            raise
+    finally:
+        if bar is not None:
+            bar.close(bar.t, duration)
+    return res
+
+
+def _interrupted(res: Any) -> Any:
+    """``res``, its status ``interrupted at t = ... s (SIGNAL)`` if a signal stopped the
+    run, whatever the run made of the KeyboardInterrupt."""
+    signum = _received["signal"]
+    if signum is None or res.complete or res.status.startswith("interrupted"):
+        return res
+    from webmbs.results import Results
+
+    t = float(res.time[-1]) if len(res.time) else 0.0
+    status = f"interrupted at t = {t:.6g} s ({signal.Signals(signum).name})"
+    return Results(time=res.time, series=res.series, metadata=res.metadata, status=status)
+
+
+def _with_script(
+    res: Any, script: ModelScript, params: Any, duration: float, overrides: Sequence[str]
+) -> Any:
+    """``res`` with the script's path, duration and parameters in ``metadata["script"]``."""
+    from webmbs.results import Results
+
+    script_meta = {
+        "path": str(script.path),
+        "name": script.path.stem,
+        "duration_s": duration,
+        "parameters": {
+            key: {"value": params[key], "unit": unit, "description": desc}
+            for key, (_, unit, desc) in script.parameters.items()
+        },
+        "overrides": list(overrides),
+    }
+    return Results(
+        time=res.time,
+        series=res.series,
+        metadata={**res.metadata, "script": script_meta},
+        status=res.status,
+    )
 
 
 def _write_products(res: Any, out: Path, name: str, every: int | None, gif: bool) -> list[Path]:
@@ -192,64 +250,99 @@ def _write_products(res: Any, out: Path, name: str, every: int | None, gif: bool
 
 def _export(args: argparse.Namespace) -> int:
     from webmbs import exports
-    from webmbs.results import Results
+    from webmbs.results import Results, make_folder
 
     source = Path(args.result)
-    res = Results.load(source)
     fmt = args.format
     name = source.stem
     coords = args.coordinates
     if fmt == "pvd":
         folder = Path(args.out) if args.out else source.parent / f"{name}_vtk"
+        res = Results.load(source)
+        make_folder(folder, "'--out'")
         path = exports.write_pvd(res, folder, name=name, coordinates=coords, every=args.every)
-    elif fmt in ("glb", "ply"):
-        target = Path(args.out) if args.out else source.with_suffix(f".{fmt}")
-        if target.suffix.lower() != f".{fmt}":
-            raise InputError(f"'--out' must end in .{fmt} for --format {fmt} (got {str(target)!r})")
-        path = exports.write_geometry(res, target, args.frame, coordinates=coords)
-    elif fmt == "png":
-        target = Path(args.out) if args.out else source.with_suffix(".png")
-        path = exports.write_snapshot(res, target, args.frame, coordinates=coords, title=name)
     else:
-        target = Path(args.out) if args.out else source.with_suffix(".gif")
-        path = exports.write_animation(
-            res, target, coordinates=coords, max_frames=args.max_frames, title=name
-        )
+        target = _export_target(args.out, source, fmt)
+        res = Results.load(source)
+        make_folder(target.parent, "'--out'")
+        if fmt in ("glb", "ply"):
+            path = exports.write_geometry(res, target, args.frame, coordinates=coords)
+        elif fmt == "png":
+            path = exports.write_snapshot(res, target, args.frame, coordinates=coords, title=name)
+        else:
+            path = exports.write_animation(
+                res, target, coordinates=coords, max_frames=args.max_frames, title=name
+            )
     print(f"wrote {path}")
     return 0
 
 
-def describe_file(path: str | Path) -> str:
-    """What ``webmbs info`` prints: the header of a results file and its series table."""
-    from webmbs.results import Results, read_header
+def _export_target(out: str | None, source: Path, fmt: str) -> Path:
+    """The file ``--format fmt`` writes: ``--out`` (ending in ``.fmt``), else beside
+    ``source``."""
+    target = Path(out) if out else source.with_suffix(f".{fmt}")
+    if target.suffix.lower() != f".{fmt}":
+        raise InputError(f"'--out' must end in .{fmt} for --format {fmt} (got {str(target)!r})")
+    if target.is_dir():
+        raise InputError(
+            f"'--out' must be a file for --format {fmt} (got {str(target)!r}, a folder)"
+        )
+    return target
 
-    header = read_header(path)
-    res = Results.load(path)
-    meta = header.get("metadata", {})
+
+def describe_file(path: str | Path) -> str:
+    """What ``webmbs info`` prints: the header of a results file and its series table,
+    read without loading the arrays; control characters from the file are escaped."""
+    from webmbs.results import summarize
+
+    summary = summarize(path)
+    header = summary.header
+    meta = header["metadata"]
     lines = [
         f"{path}: webmbs results, format version {header['version']}, status: {header['status']}"
     ]
-    written = header.get("written_by")
-    if written:
-        lines.append("written by: " + ", ".join(f"{k} {v}" for k, v in written.items()))
-    if "versions" in meta:
-        lines.append("run with:   " + ", ".join(f"{k} {v}" for k, v in meta["versions"].items()))
+    lines += _pairs("written by: ", header.get("written_by"))
+    lines += _pairs("run with:   ", meta.get("versions"))
     for key in ("model", "frame", "units", "steps", "wall_time_s", "orbit_period_s"):
         if key in meta:
             lines.append(f"{key}: {meta[key]}")
     if "solver" in meta:
         lines.append("integrator: " + json.dumps(meta["solver"]))
-    script = meta.get("script")
-    if script:
-        lines.append(f"script: {script['path']} (duration {script['duration_s']:.6g} s)")
-        for key, entry in script["parameters"].items():
-            lines.append(f"  {key} = {entry['value']!r} [{entry['unit']}]  {entry['description']}")
+    lines += _script_lines(meta.get("script"))
     if "parameters" in meta:
         lines.append("model parameters: " + json.dumps(meta["parameters"])[:2000])
     if meta.get("cut_times_s"):
         lines.append(f"cuts: {meta['cut_times_s']}")
-    lines.append(res.describe())
-    return "\n".join(lines)
+    lines += summary.lines()
+    return "\n".join(printable(line) for line in lines)
+
+
+def printable(text: str) -> str:
+    """``text`` with every control or other unprintable character escaped as in ``repr``
+    (``\\x1b``, ``\\n``): text from a file cannot move the cursor or fake a line."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
+
+
+def _pairs(prefix: str, entries: Any) -> list[str]:
+    if not isinstance(entries, dict) or not entries:
+        return []
+    return [prefix + ", ".join(f"{k} {v}" for k, v in entries.items())]
+
+
+def _script_lines(script: Any) -> list[str]:
+    """The ``script:`` block of ``webmbs info`` (tolerant of a hand-edited header)."""
+    if not isinstance(script, dict) or not script:
+        return []
+    duration = script.get("duration_s")
+    shown = f"{duration:.6g}" if isinstance(duration, (int, float)) else repr(duration)
+    lines = [f"script: {script.get('path')} (duration {shown} s)"]
+    parameters = script.get("parameters")
+    for key, entry in (parameters if isinstance(parameters, dict) else {}).items():
+        entry = entry if isinstance(entry, dict) else {}
+        lines.append(
+            f"  {key} = {entry.get('value')!r} [{entry.get('unit')}]  {entry.get('description')}"
+        )
+    return lines
 
 
 def _info(args: argparse.Namespace) -> int:
@@ -339,14 +432,52 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one command; the exit status. Bad input and OS errors print one line
+    ``webmbs: error: ...`` (status 2); Ctrl-C or SIGTERM prints one line (status 130)."""
     args = build_parser().parse_args(argv)
+    with _sigterm_interrupts():
+        try:
+            return int(args.func(args))
+        except KeyboardInterrupt:
+            print(f"webmbs: interrupted ({args.command}); nothing more was saved", file=sys.stderr)
+            return INTERRUPTED
+        except SimulationError:
+            raise
+        except WebmbsError as exc:
+            print(f"webmbs: error: {printable(exc)}", file=sys.stderr)
+            return 2
+        except OSError as exc:  # a writer that does not name its path (they mostly do)
+            where = f"{str(exc.filename)!r}: " if exc.filename else ""
+            print(
+                f"webmbs: error: {printable(where + (exc.strerror or str(exc)))}", file=sys.stderr
+            )
+            return 2
+
+
+#: the signal (SIGINT, SIGTERM) that interrupted the running command, or None
+_received: dict[str, int | None] = {"signal": None}
+
+
+@contextlib.contextmanager
+def _sigterm_interrupts() -> Iterator[None]:
+    """While a command runs, SIGTERM raises KeyboardInterrupt as Ctrl-C does, and either
+    is remembered in ``_received`` (a KeyboardInterrupt raised inside Exudyn's C++ can come
+    back as another exception). Main thread only: signal handlers cannot be set elsewhere."""
+    _received["signal"] = None
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupt(signum: int, frame: Any) -> None:
+        _received["signal"] = signum
+        raise KeyboardInterrupt(signal.Signals(signum).name)
+
+    previous = {sig: signal.signal(sig, interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        return int(args.func(args))
-    except SimulationError:
-        raise
-    except WebmbsError as exc:
-        print(f"webmbs: error: {exc}", file=sys.stderr)
-        return 2
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, signal.SIG_DFL if handler is None else handler)
 
 
 if __name__ == "__main__":

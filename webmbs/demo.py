@@ -15,7 +15,7 @@ from webmbs import analytic
 from webmbs.analysis import mean_period
 from webmbs.exports import write_pvd
 from webmbs.plotting import compare_plot, plt, save_figure, series_plot
-from webmbs.results import atomic_write
+from webmbs.results import atomic_write, make_folder
 from webmbs.units import deg, km
 
 # Tolerance of the demo's check: 0.5 % of the libration amplitude. The Exudyn model is an
@@ -38,7 +38,7 @@ def build_model() -> wm.TetherSystem:
 
 
 def main(out: Path, quick: bool = False) -> int:
-    out.mkdir(parents=True, exist_ok=True)
+    out = make_folder(out, "'--out'")
     system = build_model()
     orbits = 1.0 if quick else 3.0
     sim = wm.Simulation(system, frame="orbital")

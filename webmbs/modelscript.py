@@ -20,6 +20,8 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import os
+import traceback
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import MappingProxyType, ModuleType
@@ -89,6 +91,7 @@ def resolve_parameters(spec: Any, assignments: Sequence[str] = ()) -> Mapping[st
     :class:`~webmbs.errors.InputError` naming the closest parameters."""
     checked = check_parameters(spec)
     values = {name: entry[0] for name, entry in checked.items()}
+    given: dict[str, str] = {}
     for item in assignments:
         if not isinstance(item, str) or "=" not in item:
             raise InputError(f"'--param' must look like name=value (got {item!r})")
@@ -99,6 +102,9 @@ def resolve_parameters(spec: Any, assignments: Sequence[str] = ()) -> Mapping[st
             raise InputError(
                 f"unknown parameter {name!r}{hint}; the model's parameters: {sorted(checked)}"
             )
+        if name in given:
+            raise InputError(f"'--param' sets {name!r} once (got {given[name]!r} and {item!r})")
+        given[name] = item
         default, unit, _ = checked[name]
         values[name] = parse_value(name, text, default, unit)
     return MappingProxyType(values)
@@ -118,7 +124,13 @@ class ModelScript:
         from webmbs.loading import load_script
 
         path = Path(path)
-        module = load_script(path)
+        try:
+            module = load_script(path)
+        except Exception as exc:
+            error = script_error(path, exc, "failed to import")
+            if error is None:  # load_script's own refusal (no such file, not .py)
+                raise
+            raise error from exc
         if not hasattr(module, "PARAMETERS") or not callable(getattr(module, "build", None)):
             raise InputError(
                 f"'{path}' does not follow the model-script convention: it must define "
@@ -128,11 +140,18 @@ class ModelScript:
         spec = check_parameters(module.PARAMETERS, f"{path.name}: PARAMETERS")
         return cls(path=path, module=module, parameters=MappingProxyType(spec))
 
-    def build(self, params: Mapping[str, Any]) -> tuple[Any, float]:
-        """Call the script's ``build`` and check what it returns."""
+    def build(self, params: Mapping[str, Any], overrides: Sequence[str] = ()) -> tuple[Any, float]:
+        """Call the script's ``build`` and check what it returns. An exception in ``build``
+        raises :class:`~webmbs.errors.InputError` with the script's line, the exception and
+        the ``overrides`` given (``--param name=value``), the original chained."""
         from webmbs.simulation import Simulation
 
-        out = self.module.build(params)
+        try:
+            out = self.module.build(params)
+        except Exception as exc:
+            given = f" with --param {' '.join(overrides)}" if overrides else ""
+            error = script_error(self.path, exc, f"failed in build{given}")
+            raise (error or InputError(f"{self.path}: build{given}: {exc}")) from exc
         if not (isinstance(out, tuple) and len(out) == 2 and isinstance(out[0], Simulation)):
             raise InputError(
                 f"'{self.path.name}': build(params) must return (Simulation, duration [s]) "
@@ -144,3 +163,21 @@ class ModelScript:
                 f"'{self.path.name}': build's default duration must be > 0 [s] (got {duration!r})"
             )
         return sim, float(duration)
+
+
+def script_error(path: Path, exc: BaseException, what: str) -> InputError | None:
+    """``'PATH' failed ... (PATH:LINE): Type: message``: the exception at the script's own
+    deepest line (or a syntax error's line); None if the traceback never reached it."""
+    target = os.path.realpath(path)
+    if isinstance(exc, SyntaxError) and exc.filename and os.path.realpath(exc.filename) == target:
+        line = exc.lineno
+    else:
+        frames = traceback.extract_tb(exc.__traceback__)
+        lines = [f.lineno for f in frames if os.path.realpath(f.filename) == target]
+        if not lines:
+            return None
+        line = lines[-1]
+    text = " ".join(str(exc).split()) or "(no message)"
+    return InputError(
+        f"model script {str(path)!r} {what} ({path}:{line}): {type(exc).__name__}: {text}"
+    )

@@ -6,6 +6,9 @@ import argparse
 from collections.abc import Sequence
 from pathlib import Path
 
+from webmbs.errors import InputError
+from webmbs.results import make_folder
+
 
 def script_args(description: str, argv: Sequence[str] | None = None) -> argparse.Namespace:
     """Parse ``--quick`` (a short run, used by the test suite) and ``--out DIR``."""
@@ -18,5 +21,8 @@ def script_args(description: str, argv: Sequence[str] | None = None) -> argparse
         help="folder for plots and results (default %(default)s)",
     )
     args = parser.parse_args(argv)
-    args.out.mkdir(parents=True, exist_ok=True)
+    try:
+        make_folder(args.out, "'--out'")
+    except InputError as exc:  # one line, as argparse reports a bad argument
+        parser.exit(2, f"{parser.prog}: error: {exc}\n")
     return args

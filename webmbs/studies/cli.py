@@ -1,4 +1,4 @@
-"""``webmbs study SPEC [--out DIR] [--scheduler ADDRESS] [--workers N] [--quick]``.
+"""``webmbs study SPEC [--out DIR] [--scheduler ADDRESS | --workers N] [--quick]``.
 
 Reads the study spec (:mod:`webmbs.studies.spec`), runs it on Dask
 (:func:`webmbs.studies.run_study`; a killed study started again resumes), then writes the
@@ -33,13 +33,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--workers",
-        type=int,
+        type=_positive_int,
         metavar="N",
         help="local worker processes (default: one per core); runs locally even if the spec "
         "names a scheduler",
     )
     parser.add_argument("--quick", action="store_true", help="the spec's small quick design")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {text!r})")
+    return value
+
+
+def _one_cluster(scheduler: str | None, workers: int | None) -> None:
+    """``--scheduler`` names a running cluster, ``--workers`` starts one: not both."""
+    if scheduler is not None and workers is not None:
+        raise InputError(
+            f"give '--scheduler' or '--workers', not both (got --scheduler {scheduler!r} "
+            f"and --workers {workers!r}): --workers N starts a local cluster of N workers, "
+            "--scheduler ADDRESS uses a running one"
+        )
+
+
+def _reason(exc: OSError) -> str:
+    return exc.strerror or str(exc) or type(exc).__name__
 
 
 def run_spec(
@@ -53,7 +77,10 @@ def run_spec(
     """Run ``spec`` and write its maps and sensitivity tables; ``out``, ``scheduler``
     (``"local"``: a local cluster) and ``workers`` override the spec's. Returns the table
     and the written paths by kind."""
-    folder = Path(out) if out is not None else spec.out
+    _one_cluster(scheduler, workers)
+    from webmbs.results import make_folder
+
+    folder = make_folder(Path(out) if out is not None else spec.out, "the study folder")
     address = spec.scheduler if scheduler is None else scheduler
     if address == "local" or (workers is not None and scheduler is None):
         address = None
@@ -79,9 +106,12 @@ def run_spec(
 
 def run(args: argparse.Namespace) -> int:
     """Run the ``study`` command; returns the exit status (module notes)."""
+    from webmbs.cli import printable
+
     try:
         from webmbs.studies.spec import load_spec
 
+        _one_cluster(args.scheduler, args.workers)
         spec = load_spec(args.spec, quick=bool(args.quick))
         table, paths = run_spec(
             spec,
@@ -91,7 +121,11 @@ def run(args: argparse.Namespace) -> int:
             progress=not getattr(args, "no_progress", False),
         )
     except InputError as exc:
-        print(f"webmbs study: error: {exc}", file=sys.stderr)
+        print(f"webmbs study: error: {printable(exc)}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a writer that does not name its path (they mostly do)
+        where = f"{str(exc.filename)!r}: " if exc.filename else ""
+        print(f"webmbs study: error: {printable(where + _reason(exc))}", file=sys.stderr)
         return 2
     print(table.summary())
     for record in table.failed:
