@@ -96,7 +96,13 @@ class Material:
 def circular_area(diameter: float) -> float:
     """Cross-section area pi d^2 / 4 [m^2] of a round tether of ``diameter`` [m] (> 0)."""
     d = check.positive("diameter", diameter, "m")
-    return math.pi * d * d / 4.0
+    area = math.pi * d * d / 4.0
+    if not 0.0 < area < math.inf:
+        raise InputError(
+            f"'diameter' must give an area pi d^2 / 4 > 0 and finite [m] (got {d!r}: "
+            f"area {area!r} m^2)"
+        )
+    return area
 
 
 _TABLE: tuple[Material, ...] = (

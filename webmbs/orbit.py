@@ -73,6 +73,15 @@ class StateVector(NamedTuple):
     velocity: np.ndarray
 
 
+def _above_surface(name: str, altitude: float, body: CentralBody) -> None:
+    """Refuse an altitude that vanishes in round-off against the body's radius."""
+    if not body.radius + altitude > body.radius:
+        raise InputError(
+            f"'{name}' must be > 0 [m] and above the round-off of {body.name}'s radius "
+            f"{body.radius!r} m (got {altitude!r})"
+        )
+
+
 # ---------------------------------------------------------------------------------------------
 # Elliptic orbit
 # ---------------------------------------------------------------------------------------------
@@ -135,9 +144,10 @@ class Orbit:
         rp = a * (1.0 - e)
         if rp <= self.body.radius:
             raise InputError(
-                f"'perigee radius' a(1 - e) must be > the radius of {self.body.name} "
-                f"{self.body.radius!r} [m] (got {rp!r}): the orbit is below the surface "
-                f"(perigee altitude {rp - self.body.radius!r} m)"
+                f"'perigee radius' a (1 - e) of 'semi_major_axis' {a!r} [m] and 'eccentricity' "
+                f"{e!r} must be > the radius of {self.body.name} {self.body.radius!r} [m] "
+                f"(got {rp!r}): the orbit is below the surface (perigee altitude "
+                f"{rp - self.body.radius!r} m)"
             )
         for key, value in (
             ("semi_major_axis", a),
@@ -168,6 +178,7 @@ class Orbit:
         if not isinstance(body, CentralBody):
             raise InputError(f"'body' must be a CentralBody (got {type(body).__name__} {body!r})")
         altitude = check.positive("altitude", altitude, "m")
+        _above_surface("altitude", altitude, body)
         return cls(
             semi_major_axis=body.radius + altitude,
             eccentricity=0.0,
@@ -198,11 +209,18 @@ class Orbit:
             raise InputError(
                 f"'apogee_altitude' must be >= 'perigee_altitude' {hp!r} [m] (got {ha!r})"
             )
+        _above_surface("perigee_altitude", hp, body)
         rp = body.radius + hp
         ra = body.radius + ha
+        e = (ra - rp) / (ra + rp)
+        if not e < 1.0:
+            raise InputError(
+                f"'apogee_altitude' must be small enough for an ellipse about {body.name} "
+                f"(got {ha!r} m with perigee altitude {hp!r} m: eccentricity {e!r} rounds to 1)"
+            )
         return cls(
             semi_major_axis=(rp + ra) / 2.0,
-            eccentricity=(ra - rp) / (ra + rp),
+            eccentricity=e,
             inclination=inclination,
             raan=raan,
             arg_perigee=arg_perigee,

@@ -7,7 +7,8 @@ with a message that names the argument, the expectation and the received value.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+import os
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -21,16 +22,28 @@ def unit_suffix(unit: str) -> str:
 
 
 def real(name: str, value: Any, unit: str = "") -> float:
-    """A finite real number."""
+    """A finite real number (ints too large for a float are refused as not finite)."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise InputError(
             f"'{name}' must be a real number{unit_suffix(unit)} "
-            f"(got {type(value).__name__} {value!r})"
+            f"(got {type(value).__name__} {short_value(value)})"
         )
-    value = float(value)
-    if not math.isfinite(value):
-        raise InputError(f"'{name}' must be finite{unit_suffix(unit)} (got {value!r})")
-    return value
+    try:
+        number = float(value)
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        raise InputError(f"'{name}' must be finite{unit_suffix(unit)} (got {short_value(value)})")
+    return number
+
+
+def short_value(value: Any, limit: int = 60) -> str:
+    """``repr(value)`` cut to ``limit`` characters, for error messages."""
+    try:
+        text = repr(value)
+    except Exception:  # a user's object whose repr fails still gets a message
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def positive(name: str, value: Any, unit: str = "") -> float:
@@ -47,6 +60,13 @@ def non_negative(name: str, value: Any, unit: str = "") -> float:
     if value < 0.0:
         raise InputError(f"'{name}' must be >= 0{unit_suffix(unit)} (got {value!r})")
     return value
+
+
+def real_or_inf(name: str, value: Any, unit: str = "") -> float:
+    """A real number that may be +inf (a time or a bound that never comes); not NaN."""
+    if isinstance(value, (float, np.floating)) and value == math.inf:
+        return math.inf
+    return real(name, value, unit)
 
 
 def in_range(
@@ -85,9 +105,16 @@ def integer_at_least(name: str, value: Any, minimum: int) -> int:
 
 def one_of(name: str, value: Any, choices: Sequence[str]) -> str:
     """One of a fixed set of strings."""
-    if value not in choices:
-        raise InputError(f"'{name}' must be one of {list(choices)} (got {value!r})")
+    if not isinstance(value, str) or value not in choices:
+        raise InputError(f"'{name}' must be one of {list(choices)} (got {short_value(value)})")
     return value
+
+
+def flag(name: str, value: Any) -> bool:
+    """True or False (numpy bools too; not 0, 1 or strings)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise InputError(f"'{name}' must be True or False (got {short_value(value)})")
+    return bool(value)
 
 
 def short_repr(arr: np.ndarray) -> str:
@@ -97,19 +124,46 @@ def short_repr(arr: np.ndarray) -> str:
     return text if flat.size <= 6 else text[:-1] + ", ...]"
 
 
-def real_array(name: str, value: Any, unit: str = "") -> np.ndarray:
-    """A finite real scalar or array, returned as a float ndarray."""
-    if isinstance(value, bool):
+def numeric_array(name: str, value: Any, expected: str, unit: str = "") -> np.ndarray:
+    """``value`` as a float ndarray of any shape, or InputError saying it is not
+    ``expected`` (strings, bools, ragged nesting, objects and complex numbers are refused;
+    ints beyond a float's range become inf)."""
+    if isinstance(value, (str, bytes, bool, np.bool_, dict, set)) or callable(value):
         raise InputError(
-            f"'{name}' must be a real number or array{unit_suffix(unit)} (got {value!r})"
+            f"'{name}' must be {expected}{unit_suffix(unit)} "
+            f"(got {type(value).__name__} {short_value(value)})"
         )
     try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+        raw = np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # ragged nesting, odd objects
+        raw = None
+    if raw is not None and raw.dtype.kind == "O":
+        raw = _object_numbers(raw)
+    if raw is None or raw.dtype.kind not in "iuf":
         raise InputError(
-            f"'{name}' must be a real number or array{unit_suffix(unit)} "
-            f"(got {type(value).__name__} {value!r})"
-        ) from None
+            f"'{name}' must be {expected}{unit_suffix(unit)} "
+            f"(got {type(value).__name__} {short_value(value)})"
+        )
+    return raw.astype(float)
+
+
+def _object_numbers(raw: np.ndarray) -> np.ndarray | None:
+    """An object array of plain real numbers (e.g. ints beyond int64) as floats, else None."""
+    items = raw.ravel().tolist()
+    if not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in items):
+        return None
+    out = []
+    for x in items:
+        try:
+            out.append(float(x))
+        except OverflowError:
+            out.append(math.inf if x > 0 else -math.inf)
+    return np.array(out, dtype=float).reshape(raw.shape)
+
+
+def real_array(name: str, value: Any, unit: str = "") -> np.ndarray:
+    """A finite real scalar or array, returned as a float ndarray."""
+    arr = numeric_array(name, value, "a real number or array", unit)
     if not np.all(np.isfinite(arr)):
         raise InputError(f"'{name}' must be finite{unit_suffix(unit)} (got {short_repr(arr)})")
     return arr
@@ -117,12 +171,7 @@ def real_array(name: str, value: Any, unit: str = "") -> np.ndarray:
 
 def vector3(name: str, value: Any, unit: str = "") -> np.ndarray:
     """A finite 3-vector, returned as a read-only float array."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(
-            f"'{name}' must be a 3-vector{unit_suffix(unit)} (got {value!r})"
-        ) from None
+    arr = numeric_array(name, value, "a 3-vector", unit)
     if arr.shape != (3,):
         raise InputError(f"'{name}' must be a 3-vector{unit_suffix(unit)} (got shape {arr.shape})")
     if not np.all(np.isfinite(arr)):
@@ -130,3 +179,119 @@ def vector3(name: str, value: Any, unit: str = "") -> np.ndarray:
     arr = arr.copy()
     arr.setflags(write=False)
     return arr
+
+
+def records(name: str, value: Any, expected: str) -> tuple[Any, ...]:
+    """A list or tuple of records as a tuple (not a string, a mapping or a single record)."""
+    if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, (Sequence, np.ndarray)):
+        raise InputError(f"'{name}' must be a list of {expected} (got {short_value(value)})")
+    return tuple(value)
+
+
+def strings(name: str, value: Any) -> tuple[str, ...]:
+    """A sequence of strings as a tuple (one string is not a sequence of them)."""
+    items = records(name, value, "strings")
+    bad = [x for x in items if not isinstance(x, str)]
+    if bad:
+        raise InputError(f"'{name}' must be a list of strings (got {short_value(bad[0])})")
+    return items
+
+
+def node_indices(name: str, value: Any, minimum_length: int = 0) -> tuple[int, ...]:
+    """A sequence of integer node indices >= 0 (not a string, a mapping or a float)."""
+    expected = "a sequence of node indices (integer node indices >= 0)"
+    if isinstance(value, (str, bytes, Mapping, set)) or not isinstance(
+        value, (Sequence, np.ndarray)
+    ):
+        raise InputError(f"'{name}' must be {expected} (got {type(value).__name__} {value!r})")
+    items = list(np.asarray(value).ravel()) if isinstance(value, np.ndarray) else list(value)
+    for item in items:
+        if isinstance(item, (bool, np.bool_)) or not isinstance(item, (int, np.integer)):
+            raise InputError(f"'{name}' must be {expected} (got {short_value(value)})")
+        if item < 0:
+            raise InputError(f"'{name}' must be {expected} (got {short_value(value)})")
+    if len(items) < minimum_length:
+        raise InputError(
+            f"'{name}' must be {expected} with at least {minimum_length} nodes "
+            f"(got {short_value(value)})"
+        )
+    return tuple(int(i) for i in items)
+
+
+#: Share of the available memory a model or a design may take (the rest is left to the
+#: samples, the results and everything else running).
+MEMORY_SHARE = 0.5
+
+#: Bytes of a built, running model per node and per segment: a chain's run peaked at
+#: 6.6-8.0 kB per node in Exudyn (RK44, 2 000 to 100 000 nodes; a chain has as many
+#: segments as nodes), so 8 kB per item is about twice that, a margin for the implicit
+#: solver's sparse Jacobian.
+MODEL_BYTES_PER_ITEM = 8.0e3
+
+
+def available_memory() -> float:
+    """Memory the system can give without swapping [bytes]: psutil's ``available``,
+    else the free physical pages (``os.sysconf``), else 4 GiB."""
+    try:
+        import psutil
+
+        return float(psutil.virtual_memory().available)
+    except ImportError:
+        pass
+    try:
+        return float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return 4.0 * 2**30
+
+
+def gigabytes(n_bytes: float) -> str:
+    """``'12.3 GB'``."""
+    return f"{n_bytes / 1e9:.3g} GB"
+
+
+def fits_in_memory(
+    name: str,
+    value: int,
+    need: Callable[[int], float],
+    what: str,
+    minimum: int = 1,
+) -> None:
+    """Refuse an integer size knob whose allocation ``need(value)`` [bytes] exceeds
+    :data:`MEMORY_SHARE` of :func:`available_memory`, naming the largest value that fits
+    (``need`` must grow with the value)."""
+    budget = MEMORY_SHARE * available_memory()
+    wanted = _bytes(need, value)
+    if wanted <= budget:
+        return
+    largest = _largest_fitting(need, budget, minimum, value)
+    raise InputError(
+        f"'{name}' must be <= {largest} on this machine (got {short_value(value)}): {what} "
+        f"needs {_about(wanted)} of memory, more than {MEMORY_SHARE:.0%} of the "
+        f"{gigabytes(budget / MEMORY_SHARE)} available"
+    )
+
+
+def _largest_fitting(need: Callable[[int], float], budget: float, low: int, high: int) -> int:
+    """The largest k in [low, high) with need(k) <= budget (low if none), by bisection."""
+    if _bytes(need, low) > budget:
+        return low
+    while high - low > 1:
+        mid = (low + high) // 2
+        low, high = (mid, high) if _bytes(need, mid) <= budget else (low, mid)
+    return low
+
+
+def _about(n_bytes: float) -> str:
+    return f"about {gigabytes(n_bytes)}" if math.isfinite(n_bytes) else "beyond any amount"
+
+
+def _bytes(need: Callable[[int], float], value: int) -> float:
+    try:
+        return float(need(value))
+    except OverflowError:
+        return math.inf
+
+
+def model_bytes(items: float) -> float:
+    """Memory of a model of ``items`` nodes plus segments [bytes]."""
+    return MODEL_BYTES_PER_ITEM * items

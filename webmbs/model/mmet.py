@@ -101,14 +101,16 @@ class MotorDrive:
             self, "counter_inertia", v.positive("counter_inertia", self.counter_inertia, "kg m^2")
         )
         object.__setattr__(self, "on_time", v.non_negative("on_time", self.on_time, "s"))
-        if not self.off_time > self.on_time:
+        off = v.real_or_inf("off_time", self.off_time, "s")
+        if not off > self.on_time:
             raise InputError(
-                f"'off_time' must be > 'on_time' [s] (got {self.off_time!r} <= {self.on_time!r})"
+                f"'off_time' must be > 'on_time' [s] (got {off!r} <= {self.on_time!r})"
             )
-        if not self.max_relative_speed > 0:
-            raise InputError(
-                f"'max_relative_speed' must be > 0 [rad/s] (got {self.max_relative_speed!r})"
-            )
+        object.__setattr__(self, "off_time", off)
+        top = v.real_or_inf("max_relative_speed", self.max_relative_speed, "rad/s")
+        if not top > 0:
+            raise InputError(f"'max_relative_speed' must be > 0 [rad/s] (got {top!r})")
+        object.__setattr__(self, "max_relative_speed", top)
         if self.eclipse is not None and not callable(getattr(self.eclipse, "shadow", None)):
             raise InputError(
                 f"'eclipse' must have a shadow(t, r) method (got {type(self.eclipse).__name__})"
@@ -169,7 +171,9 @@ class MMET:
     reel: Reel | None = None
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "releases", tuple(self.releases))
+        object.__setattr__(
+            self, "releases", v.records("releases", self.releases, "Release records")
+        )
         for r in self.releases:
             if not isinstance(r, Release) or r.end not in ("payload_a", "payload_b"):
                 raise InputError(

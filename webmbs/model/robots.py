@@ -78,13 +78,9 @@ class Robot:
         tag = f"robot {self.name!r}"
         object.__setattr__(self, "mass", _check(tag, v.positive, "mass", self.mass, "kg"))
         try:
-            path = tuple(int(i) for i in self.path)
-        except (TypeError, ValueError):
-            raise InputError(
-                f"{tag}: 'path' must be a sequence of node indices (got {self.path!r})"
-            ) from None
-        if any(float(i) != float(j) for i, j in zip(path, self.path, strict=True)):
-            raise InputError(f"{tag}: 'path' must hold integer node indices (got {self.path!r})")
+            path = v.node_indices("path", self.path)
+        except InputError as exc:
+            raise InputError(f"{tag}: {exc}") from None
         if len(path) < 2:
             raise InputError(f"{tag}: 'path' needs at least two nodes (got {path!r})")
         for a, b in itertools.pairwise(path):
@@ -345,7 +341,7 @@ class WithRobots:
 def with_robots(model: Any, robots: Iterable[Robot]) -> WithRobots:
     """``model`` with ``robots`` crawling on its network (checked when the network is
     built)."""
-    robots = tuple(robots)
+    robots = v.records("robots", robots, "Robot records")
     for r in robots:
         if not isinstance(r, Robot):
             raise InputError(f"'robots' must hold Robot records (got {r!r})")

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.model.attitude import Attitude, LineStart, line_offsets
 from webmbs.model.bodies import PointMass
@@ -57,7 +58,9 @@ class TetherSystem:
             if not isinstance(self.reel, Reel):
                 raise InputError(f"'reel' must be a Reel or None (got {type(self.reel).__name__})")
             self.reel.check_against(self.tether.length)
-        object.__setattr__(self, "releases", tuple(self.releases))
+        object.__setattr__(
+            self, "releases", v.records("releases", self.releases, "Release records")
+        )
         for r in self.releases:
             if not isinstance(r, Release) or r.end not in ("end_a", "end_b"):
                 raise InputError(

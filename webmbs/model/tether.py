@@ -18,7 +18,7 @@ from dataclasses import dataclass, replace
 
 from webmbs import validators as v
 from webmbs.errors import InputError
-from webmbs.materials import Material
+from webmbs.materials import Material, circular_area
 
 
 @dataclass(frozen=True)
@@ -31,7 +31,9 @@ class Tether:
         mass_per_length: linear density [kg/m], >= 0 (0 is a massless tether, allowed only
             with one segment: interior nodes need mass).
         n_segments: number of spring-damper segments N, >= 1 (N = 1 with a stiff E A is the
-            rigid dumbbell limit).
+            rigid dumbbell limit), and few enough for the model to fit in memory
+            (:func:`webmbs.validators.fits_in_memory`: 8 kB per node and per segment, at
+            most half the available memory).
         damping_ratio: axial damping ratio of every segment, >= 0 [-].
         material: the material, if the tether was built from one (for stress and strength).
         area: cross-section area [m^2] if known (for stress).
@@ -56,6 +58,12 @@ class Tether:
             v.non_negative("mass_per_length", self.mass_per_length, "kg/m"),
         )
         object.__setattr__(self, "n_segments", v.integer_at_least("n_segments", self.n_segments, 1))
+        v.fits_in_memory(
+            "n_segments",
+            self.n_segments,
+            lambda n: v.model_bytes(2 * n + 1),
+            "a tether of that many segments",
+        )
         object.__setattr__(
             self, "damping_ratio", v.non_negative("damping_ratio", self.damping_ratio)
         )
@@ -95,8 +103,18 @@ class Tether:
                 f"area={area!r})"
             )
         if diameter is not None:
-            area = math.pi / 4.0 * v.positive("diameter", diameter, "m") ** 2
+            area = circular_area(diameter)
         area = v.positive("area", area, "m^2")
+        for name, value in (
+            ("axial_stiffness", material.youngs_modulus * area),
+            ("mass_per_length", material.density * area),
+        ):
+            if not 0.0 < value < math.inf:
+                raise InputError(
+                    f"'{'diameter' if diameter is not None else 'area'}' gives {name} "
+                    f"{value!r} for {material.name}: it must be > 0 and finite (got "
+                    f"diameter={diameter!r}, area={area!r} m^2)"
+                )
         return cls(
             length=length,
             axial_stiffness=material.youngs_modulus * area,
