@@ -397,8 +397,8 @@ y = 0.5
 
 
 def test_a_full_disk_is_one_line_naming_the_file(tmp_path, monkeypatch, capsys):
-    """export and run when the disk fills up (ENOSPC at fsync): exit 2, one line naming
-    the file being written."""
+    """export, run, study and demo when the disk fills up (ENOSPC at fsync): exit 2, one
+    line naming the file being written (the demo prints its run's summary first)."""
     main(["run", str(_model(tmp_path)), "--out", str(tmp_path / "run"), "--no-progress"])
     capsys.readouterr()
     result = tmp_path / "run" / "tiny_model.npz"
@@ -407,7 +407,15 @@ def test_a_full_disk_is_one_line_naming_the_file(tmp_path, monkeypatch, capsys):
     _one_error_line(capsys, "a.glb", "No space left on device")
     argv = ["run", str(_model(tmp_path)), "--out", str(tmp_path / "o"), "--no-exports"]
     assert main([*argv, "--no-progress"]) == 2
-    _one_error_line(capsys, "No space left on device")
+    _one_error_line(capsys, "tiny_model.npz", "No space left on device")
+    spec = tmp_path / "s.toml"
+    spec.write_text(STUDY_SPEC.format(out=tmp_path / "study"))
+    assert main(["study", str(spec), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "study" in err and "No space left on device" in err
+    assert main(["demo", "--quick", "--out", str(tmp_path / "demo")]) == 2
+    line = capsys.readouterr().err.strip().split("\n")[-1]
+    assert line.startswith("webmbs: error: cannot write '") and "No space left" in line
 
 
 def test_model_scripts_make_their_out_folder_or_say_why(tmp_path, capsys):
@@ -522,6 +530,44 @@ def test_an_interrupted_run_is_saved_and_exits_130(tmp_path, monkeypatch, capsys
     assert back.status.startswith("interrupted") and back.time[-1] == 120.0
     assert back.metadata["script"]["name"] == "tiny_model"
     assert not (out / "vtk").exists()
+
+
+def test_a_signal_the_run_reported_otherwise_still_counts_as_interrupted(
+    tmp_path, monkeypatch, capsys
+):
+    """A KeyboardInterrupt raised inside Exudyn's C++ can come back as another error (a
+    SystemError 'returned a result with an exception set'): if a signal arrived, the run
+    is saved as interrupted by it, and exits 130."""
+    import signal
+
+    import webmbs.cli as cli
+    from webmbs.simulation import Simulation
+
+    real = Simulation.run
+
+    def stopped(self, duration, **kw):
+        res = real(self, 90.0, **kw)
+        cli._received["signal"] = signal.SIGTERM
+        status = "stopped at t = 90 s: SolveSteps returned a result with an exception set"
+        return Results(res.time, res.series, res.metadata, status)
+
+    monkeypatch.setattr(Simulation, "run", stopped)
+    out = tmp_path / "o"
+    assert main(["run", str(_model(tmp_path)), "--out", str(out), "--no-progress"]) == 130
+    assert capsys.readouterr().err.startswith("webmbs: interrupted at t = 90 of ")
+    assert Results.load(out / "tiny_model.npz").status == "interrupted at t = 90 s (SIGTERM)"
+
+
+def test_a_run_refused_before_its_first_sample_prints_one_line(tmp_path, monkeypatch, capsys):
+    """No progress bar line is left before the error of a run refused at its start."""
+    from webmbs.simulation import Simulation
+
+    def refused(self, duration, **kw):
+        raise InputError("'output_interval' 1 s: the run would store too many samples")
+
+    monkeypatch.setattr(Simulation, "run", refused)
+    assert main(["run", str(_model(tmp_path)), "--out", str(tmp_path / "o")]) == 2
+    _one_error_line(capsys, "'output_interval' 1 s")
 
 
 def test_an_interrupt_that_escapes_exits_130_with_one_line(tmp_path, monkeypatch, capsys):

@@ -186,7 +186,7 @@ def _simulate(sim: Any, duration: float, name: str, quiet: bool) -> Any:
         if res is None:
             raise
     finally:
-        if bar is not None:
+        if bar is not None and bar.last >= 0:  # end the bar's line if it was drawn
             bar.close(bar.t, duration)
     return res
 

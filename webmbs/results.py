@@ -554,7 +554,7 @@ def make_folder(path: str | os.PathLike[str], what: str = "'folder'") -> Path:
         raise InputError(f"{what} must be a folder (got {str(path)!r}, which {where} a file)")
     try:
         path.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(dir=path, prefix=f".{_TEMP_TAG}-probe-")
+        fd, probe = tempfile.mkstemp(dir=path, prefix=f".probe.{_TEMP_TAG}-{os.getpid()}-")
         os.close(fd)
         os.unlink(probe)
     except OSError as exc:
