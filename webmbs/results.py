@@ -12,7 +12,13 @@ same folder, then renamed), with units and model metadata stored beside the arra
 webmbs, Exudyn, numpy and Python that wrote the file, and the UTC time), ``metadata`` (the
 run's: model parameters, frame, integrator settings, network topology, ... see
 :class:`webmbs.Simulation`) and ``series`` (unit, description and axis names of each).
-:func:`read_header` reads the header alone; :meth:`Results.load` gives back the series.
+:func:`read_header` reads the header alone, :func:`summarize` the header and the arrays'
+shapes; :meth:`Results.load` gives back the series. Reading checks every entry's ``.npy``
+header against the entry's size and the JSON header against the arrays before anything is
+loaded, and never unpickles: a damaged or crafted file is an
+:class:`~webmbs.errors.InputError` naming it. Writing (:func:`atomic_write`,
+:func:`atomic_path`) turns OS errors into an ``InputError`` naming the path, keeps the
+umask, and removes the temporaries killed saves left (:func:`clean_stale_temporaries`).
 """
 
 from __future__ import annotations
@@ -583,11 +589,11 @@ def clean_stale_temporaries(folder: str | os.PathLike[str], once: bool = False) 
     key = os.path.abspath(folder)
     if once and key in _cleaned:
         return []
-    _cleaned.add(key)
     try:
         entries = list(os.scandir(folder))
     except OSError:
         return []
+    _cleaned.add(key)
     removed = []
     for entry in entries:
         if entry.name.startswith(".") and _is_stale(entry):
