@@ -12,7 +12,9 @@ A model script (``models/NAME.py`` or any path) defines
 and keeps its own ``if __name__ == "__main__":`` block (``resolve_parameters(PARAMETERS)``
 gives the defaults there). An unknown parameter name raises
 :class:`~webmbs.errors.InputError` listing the closest names; a value of the wrong type
-names the parameter and the expected type.
+names the parameter and the expected type; a parameter set twice is refused. A script
+that fails to import, or whose ``build`` raises, gives an ``InputError`` with the script's
+own ``file:line``, the exception (chained) and the ``--param`` values given.
 """
 
 from __future__ import annotations
