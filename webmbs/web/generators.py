@@ -112,10 +112,16 @@ def square_web(
 
     ``thread_diameter`` [m] is that of every thread, ``tie_diameter`` [m] that of the "tie"
     threads (default: the same); ``hub_size`` [m] the side of the hub square (see the
-    module notes for the hub, the diagonals and the radials).
+    module notes for the hub, the diagonals and the radials). ``divisions`` is refused
+    before anything is built when the model would not fit in memory
+    (:func:`webmbs.validators.fits_in_memory`).
     """
     side = v.positive("side", side, "m")
     n = v.integer_at_least("divisions", divisions, 1)
+    # (n + 1)^2 nodes and at most 4 threads per node (mesh, both diagonals, spokes)
+    v.fits_in_memory(
+        "divisions", n, lambda k: v.model_bytes(5 * (k + 1) ** 2), "a square web that fine"
+    )
     h = side / n
     if hub_size is None:
         k = n % 2
@@ -190,6 +196,10 @@ def triangular_web(
     """
     side = v.positive("side", side, "m")
     n = v.integer_at_least("divisions", divisions, 1)
+    # (n + 1)(n + 2) / 2 nodes, 3 n (n + 1) / 2 mesh threads and the spokes
+    v.fits_in_memory(
+        "divisions", n, lambda k: v.model_bytes(2 * (k + 1) * (k + 2)), "a triangular web that fine"
+    )
     radius = side / math.sqrt(3.0)
     a, b, c = (radius * np.array([math.cos(t), math.sin(t)]) for t in np.radians([90, 210, 330]))
     net = _Net()
@@ -236,6 +246,10 @@ def triangular_web(
 
 
 def _per_thread(name: str, value: Any, s: int, unit: str) -> np.ndarray:
+    if value is None:
+        raise InputError(
+            f"'{name}' must be a number or ({s},) values{v.unit_suffix(unit)} (got None)"
+        )
     arr = v.real_array(name, value, unit)
     if arr.shape not in ((), (s,)):
         raise InputError(f"'{name}' must be a number or have shape ({s},) (got {arr.shape})")
@@ -270,8 +284,8 @@ def web_from_graph(
     pos = v.real_array("positions", positions, "m")
     if pos.ndim == 2 and pos.shape[1] == 2:
         pos = np.column_stack([pos, np.zeros(len(pos))])
-    pairs = np.asarray(threads)
-    s = len(pairs) if pairs.ndim == 2 else 0
+    pairs = _thread_pairs(threads)
+    s = len(pairs)
     if (thread_diameter is None) == (thread_area is None):
         raise InputError(
             "give exactly one of 'thread_diameter' [m] or 'thread_area' [m^2] "
@@ -281,7 +295,12 @@ def web_from_graph(
         d = _per_thread("thread_diameter", thread_diameter, s, "m")
         if (d <= 0).any():
             raise InputError(f"'thread_diameter' must be > 0 [m] (got {float(d.min())!r})")
-        area = math.pi / 4.0 * d**2
+        area = math.pi / 4.0 * d * d
+        if not np.all((area > 0.0) & np.isfinite(area)):
+            raise InputError(
+                "'thread_diameter' must give areas pi d^2 / 4 > 0 and finite [m] "
+                f"(got {v.short_repr(d)})"
+            )
     else:
         area = _per_thread("thread_area", thread_area, s, "m^2")
     if material is not None:
@@ -298,23 +317,48 @@ def web_from_graph(
             "give a 'material', or both 'thread_modulus' [Pa] and 'thread_density' [kg/m^3] "
             f"(got thread_modulus={thread_modulus!r}, thread_density={thread_density!r})"
         )
-    strength = np.asarray(math.nan if thread_strength is None else thread_strength, dtype=float)
-    if strength.shape == ():
-        strength = np.full(s, float(strength))
-    kinds = (thread_kind,) * s if isinstance(thread_kind, str) else tuple(thread_kind)
     return WebMesh(
         positions=pos,
         threads=pairs,
         thread_area=area,
         thread_modulus=_per_thread("thread_modulus", thread_modulus, s, "Pa"),
         thread_density=_per_thread("thread_density", thread_density, s, "kg/m^3"),
-        thread_strength=strength,
-        thread_kind=kinds,
-        cells=tuple(tuple(c) for c in cells),
-        corners=tuple(corners),
+        thread_strength=_strengths(thread_strength, s),
+        thread_kind=_kinds(thread_kind, s),
+        cells=tuple(v.node_indices("cells", c) for c in v.records("cells", cells, "polygons")),
+        corners=v.node_indices("corners", corners),
         hub=hub,
-        node_names=tuple(node_names),
+        node_names=v.strings("node_names", node_names),
     )
+
+
+def _thread_pairs(threads: Any) -> np.ndarray:
+    """``threads`` as an (s, 2) integer array, or InputError (ragged, strings, floats)."""
+    expected = "an (s, 2) array of node index pairs"
+    arr = v.numeric_array("threads", threads, expected)
+    raw = np.asarray(threads)
+    if arr.ndim != 2 or arr.shape[1] != 2 or raw.dtype.kind not in "iu":
+        raise InputError(
+            f"'threads' must be {expected} (integers) (got shape {arr.shape}, dtype {raw.dtype})"
+        )
+    return raw.astype(int)
+
+
+def _strengths(value: Any, s: int) -> np.ndarray:
+    """Per-thread strengths [Pa]: a number, (s,) values, or None / NaN for unknown."""
+    if value is None:
+        return np.full(s, math.nan)
+    arr = v.numeric_array("thread_strength", value, "a number or (s,) values or NaN", "Pa")
+    if arr.shape not in ((), (s,)):
+        raise InputError(
+            f"'thread_strength' must be a number or have shape ({s},) (got {arr.shape})"
+        )
+    return np.broadcast_to(arr, (s,)).copy()
+
+
+def _kinds(value: Any, s: int) -> tuple[str, ...]:
+    """One thread kind for all threads, or one per thread."""
+    return (value,) * s if isinstance(value, str) else v.strings("thread_kind", value)
 
 
 __all__ = ["square_web", "triangular_web", "web_from_graph"]
