@@ -277,6 +277,47 @@ def _cases(names: Sequence[str], rows: Sequence[Sequence[Value]]) -> tuple[Case,
     )
 
 
+#: Memory of a design per case and per parameter value [bytes]: 480-530 B per case were
+#: measured for 2-3 parameters (a Case, its mapping and the row), so 400 B per case plus
+#: 100 B per value, with the same margin again for the table and its JSON.
+CASE_BYTES = 400.0
+VALUE_BYTES = 100.0
+
+
+def design_bytes(cases: int, parameters: int) -> float:
+    """Memory to build and tabulate a design [bytes] (see :data:`CASE_BYTES`)."""
+    return 2.0 * cases * (CASE_BYTES + VALUE_BYTES * parameters)
+
+
+def _fits(name: str, cases: int, parameters: int) -> None:
+    """Refuse ``cases`` random cases that would not fit in memory, naming ``name``."""
+    v.fits_in_memory(name, cases, lambda k: design_bytes(k, parameters), "a design that big")
+
+
+def _grid_fits(params: tuple[Parameter, ...], per: Mapping[str, int]) -> None:
+    """Refuse a grid that would not fit in memory, naming 'points' and the largest common
+    number of levels per range that fits (or the value lists, if they alone are too many)."""
+    listed = math.prod(len(p.values) for p in params if p.values is not None)
+    ranges = [p.name for p in params if p.values is None]
+    cases = listed * math.prod(per[n] for n in ranges)
+
+    def need(k: int) -> float:
+        return design_bytes(listed * k ** len(ranges), len(params))
+
+    budget = v.MEMORY_SHARE * v.available_memory()
+    if design_bytes(cases, len(params)) <= budget:
+        return
+    what = (
+        f"a grid of {cases} cases needs about {v.gigabytes(design_bytes(cases, len(params)))} "
+        f"of memory, more than {v.MEMORY_SHARE:.0%} of the "
+        f"{v.gigabytes(budget / v.MEMORY_SHARE)} available"
+    )
+    if not ranges or need(1) > budget:
+        raise InputError(f"the parameters' 'values' lists must be shorter: {what}")
+    largest = v.largest_fitting(need, budget, 1, max(per[n] for n in ranges))
+    raise InputError(f"'points' must be <= {largest} levels per range on this machine: {what}")
+
+
 def _seed(seed: Any) -> int:
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InputError(f"'seed' must be an integer >= 0 (got {type(seed).__name__} {seed!r})")
@@ -307,6 +348,7 @@ def grid(
     else:
         per = dict.fromkeys((p.name for p in params), points)
     per = {n: v.integer_at_least(f"points of {n!r}", k, 1) for n, k in per.items()}
+    _grid_fits(params, per)
     levels = [p.levels(per[p.name]) for p in params]
     rows = list(itertools.product(*levels))
     used = {p.name: per[p.name] for p in params if p.values is None}
@@ -319,6 +361,7 @@ def monte_carlo(parameters: Sequence[Parameter], n: int, seed: int) -> Design:
     per parameter in order."""
     params = _check_parameters(parameters)
     n = v.integer_at_least("n", n, 1)
+    _fits("n", n, len(params))
     rng = np.random.default_rng(_seed(seed))
     columns = [p.from_unit(rng.random(n)) for p in params]
     return Design(
@@ -337,6 +380,7 @@ def latin_hypercube(parameters: Sequence[Parameter], n: int, seed: int) -> Desig
     parameter holds exactly one case."""
     params = _check_parameters(parameters)
     n = v.integer_at_least("n", n, 1)
+    _fits("n", n, len(params))
     rng = np.random.default_rng(_seed(seed))
     columns = []
     for p in params:

@@ -89,6 +89,54 @@ def evaluate_case(
     )
 
 
+class _DryStop(BaseException):
+    """Raised in place of a run by :func:`dry_first_case` (a BaseException, so a case
+    function's ``except Exception`` does not swallow it)."""
+
+
+def dry_first_case(
+    fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any] | None = None
+) -> None:
+    """Build the first case of ``design`` here, without running it, so that bad fixed
+    arguments or parameter values are refused before a cluster starts.
+
+    The case function is called in this process with the first case's values, ``fixed``
+    and its seed, while :meth:`webmbs.Simulation.run` is replaced by a stop: its model is
+    built and checked (records, network, default solver) but not integrated. A case
+    function that never calls ``Simulation.run`` runs to its end once here (its result is
+    discarded). An :class:`~webmbs.errors.InputError` refuses the study with a message
+    naming the case; any other exception is left for the study to record as that case's
+    failure.
+    """
+    if not design.cases:
+        return
+    from webmbs.simulation import Simulation
+
+    case = design.cases[0]
+    kwargs = {**case.values, **(fixed or {})}
+    if accepts_seed(fn):
+        kwargs["seed"] = design.case_seed(case.index)
+
+    def stop(self: Any, *args: Any, **kw: Any) -> Any:
+        raise _DryStop
+
+    original = Simulation.run
+    Simulation.run = stop  # type: ignore[method-assign]
+    try:
+        fn(**kwargs)
+    except _DryStop:
+        pass
+    except InputError as exc:
+        raise InputError(
+            f"the study's first case ({case.case_id}: {dict(case.values)}) is refused before "
+            f"the study starts (check [fixed] and the parameters): {exc}"
+        ) from exc
+    except Exception:  # a failing case is a result the study records
+        pass
+    finally:
+        Simulation.run = original  # type: ignore[method-assign]
+
+
 def _worker_name() -> str:
     try:
         from distributed import get_worker
@@ -304,4 +352,4 @@ def _run_pending(
             cluster.close()
 
 
-__all__ = ["TABLE_INTERVAL", "evaluate_case", "run_study"]
+__all__ = ["TABLE_INTERVAL", "dry_first_case", "evaluate_case", "run_study"]

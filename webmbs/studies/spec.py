@@ -230,7 +230,7 @@ def _design(raw: Any, params: list[Parameter], quick: Mapping[str, Any] | None) 
             points = {k: _int(f"design.points.{k}", x, 1) for k, x in points.items()}
         else:
             points = _int("design.points", points, 1)
-        return grid(params, points, seed=seed)
+        return _in_design_table(lambda: grid(params, points, seed=seed))
     if "points" in body:
         raise InputError(f"'design.points' is for a grid; a {kind} design takes 'n'")
     if "n" not in body:
@@ -239,7 +239,16 @@ def _design(raw: Any, params: list[Parameter], quick: Mapping[str, Any] | None) 
     if quick is not None:
         n = _int("quick.n", quick.get("n", min(n, QUICK_N)), 1)
     make = monte_carlo if kind == "monte_carlo" else latin_hypercube
-    return make(params, n, seed)
+    return _in_design_table(lambda: make(params, n, seed))
+
+
+def _in_design_table(build: Callable[[], Design]) -> Design:
+    """``build()``, its InputError (e.g. a design too big for memory) prefixed with the
+    table its keys are in."""
+    try:
+        return build()
+    except InputError as exc:
+        raise InputError(f"[design] {exc}") from None
 
 
 def _cap(points: Any, cap: int) -> Any:
@@ -248,9 +257,11 @@ def _cap(points: Any, cap: int) -> Any:
     return min(points, cap) if isinstance(points, int) and not isinstance(points, bool) else points
 
 
-def load_spec(path: str | Path, *, quick: bool = False) -> StudySpec:
+def load_spec(path: str | Path, *, quick: bool = False, dry: bool = True) -> StudySpec:
     """Read and check the study spec at ``path`` (module notes); ``quick`` applies its
-    ``[quick]`` table (or the default quick limits)."""
+    ``[quick]`` table (or the default quick limits). With ``dry`` the first case is built
+    here without being run (:func:`webmbs.studies.runner.dry_first_case`), so bad
+    ``[fixed]`` values are refused before a cluster starts."""
     path = Path(path)
     raw = _table("", read_toml(path), TOP_KEYS)
     for key in ("case", "design", "parameters"):
@@ -264,6 +275,10 @@ def load_spec(path: str | Path, *, quick: bool = False) -> StudySpec:
         fixed.update(_typed("quick.fixed", quick_table["fixed"], (dict,), "a table"))
     check_arguments(fn, [p.name for p in params], fixed)
     design = _design(raw["design"], params, quick_table)
+    if dry:
+        from webmbs.studies.runner import dry_first_case
+
+        dry_first_case(fn, design, fixed)
 
     maps = _table("maps", raw.get("maps", {}), MAPS_KEYS)
     names = [p.name for p in params]
