@@ -741,3 +741,26 @@ def test_readme_says_scripts_and_specs_are_code_and_results_are_data():
     section = text[text.index("## Trust and safety") :].split("\n## ")[0]
     assert "model scripts" in section and "study spec" in section and "`case`" in section
     assert "allow_pickle=False" in section and "never run code" in section
+
+
+# -- the other commands' arguments -------------------------------------------------------------
+
+
+@pytest.mark.parametrize("command", ["validate", "bench"])
+def test_a_k_pattern_that_matches_nothing_is_an_error(tmp_path, capsys, command):
+    """``-k`` naming no case is refused with the closest names before anything runs (it
+    ran nothing and exited 1 or 0 without a word)."""
+    extra = ["--out", str(tmp_path / "v")] if command == "validate" else []
+    typo = {"validate": ("libratoin", "libration"), "bench": ("dumbell_10", "dumbbell_10")}
+    assert main([command, "-k", typo[command][0], *extra]) == 2
+    _one_error_line(
+        capsys, f"'-k' '{typo[command][0]}' matches no", f"closest: ['{typo[command][1]}"
+    )
+    assert not (tmp_path / "v").exists()
+
+
+def test_bench_repeat_must_be_positive(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["bench", "--repeat", "0"])
+    assert info.value.code == 2
+    assert "argument --repeat: must be an integer >= 1 (got '0')" in capsys.readouterr().err

@@ -105,9 +105,10 @@ def _validate(args: argparse.Namespace) -> int:
     from webmbs.validate import runner
 
     out = Path(args.out)
-    outcomes = runner.run_cases(
-        out, Path(args.cases) if args.cases else None, args.quick, args.k or ()
-    )
+    cases = Path(args.cases) if args.cases else None
+    stems = [path.stem for path in runner.discover(cases or runner.default_cases_dir())]
+    _check_patterns("validation case module", args.k, stems, glob=True)
+    outcomes = runner.run_cases(out, cases, args.quick, args.k or ())
     report = runner.write_report(outcomes, out, args.quick)
     runner.write_json(outcomes, Path(args.json) if args.json else out / "validation.json")
     results = runner.all_results(outcomes)
@@ -119,10 +120,32 @@ def _validate(args: argparse.Namespace) -> int:
 def _bench(args: argparse.Namespace) -> int:
     from webmbs import bench
 
+    _check_patterns("benchmark case", args.k, [c.name for c in (*bench.CASES, *bench.STUDY_CASES)])
     rows = bench.run_all(args.k or None, repeat=args.repeat)
     if args.json:
         print(f"wrote {bench.write_json(rows, Path(args.json))}")
     return 0
+
+
+def _check_patterns(
+    what: str, patterns: Sequence[str] | None, names: Sequence[str], glob: bool = False
+) -> None:
+    """Every ``-k`` pattern must match a name: as a part of it, or with ``glob`` as the
+    ``fnmatch`` pattern ``*PATTERN*`` (how validate picks its modules)."""
+    import difflib
+    import fnmatch
+
+    for pattern in patterns or ():
+        if glob:
+            found = any(fnmatch.fnmatch(name, f"*{pattern}*") for name in names)
+        else:
+            found = any(pattern in name for name in names)
+        if not found:
+            close = difflib.get_close_matches(pattern, list(names), n=3, cutoff=0.4)
+            hint = f"; closest: {close}" if close else ""
+            raise InputError(
+                f"'-k' {pattern!r} matches no {what}{hint}; the {what}s: {sorted(names)}"
+            )
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -385,7 +408,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("bench", help="run the benchmarks")
     p.add_argument("--json", help="path of the JSON list of cases")
-    p.add_argument("--repeat", type=int, default=3, help="best of N runs (default %(default)s)")
+    p.add_argument(
+        "--repeat", type=_positive_int, default=3, help="best of N runs (default %(default)s)"
+    )
     p.add_argument("-k", action="append", help="run only cases whose name contains this")
     p.set_defaults(func=_bench)
 
