@@ -764,3 +764,28 @@ def test_bench_repeat_must_be_positive(capsys):
         main(["bench", "--repeat", "0"])
     assert info.value.code == 2
     assert "argument --repeat: must be an integer >= 1 (got '0')" in capsys.readouterr().err
+
+
+def test_warnings_take_one_line(tmp_path):
+    """A warning shown while a command runs is one line (Python's shows the source line
+    too): ``webmbs: warning: Class: message`` for webmbs's, with file:line for others."""
+    body = (
+        "import warnings\n"
+        "from webmbs.errors import AccuracyWarning\n"
+        "warnings.warn(AccuracyWarning('step = 1 s is coarse\\nreally'))\n"
+        "warnings.warn('a plain one')\n"
+    )
+    script = _model(tmp_path, body=body)
+    argv = ["run", str(script), "--out", str(tmp_path / "o"), "--no-progress", "--no-exports"]
+    proc = subprocess.run(
+        [sys.executable, "-m", "webmbs", *argv, "--t-end", "60"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stderr.strip().split("\n")
+    assert lines[0] == "webmbs: warning: AccuracyWarning: step = 1 s is coarse\\nreally"
+    assert lines[1] == f"warning: {script}:7: UserWarning: a plain one"  # body from line 4
+    assert len(lines) == 2, proc.stderr

@@ -39,6 +39,7 @@ import signal
 import sys
 import threading
 import time
+import warnings
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any, TextIO
@@ -460,7 +461,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run one command; the exit status. Bad input and OS errors print one line
     ``webmbs: error: ...`` (status 2); Ctrl-C or SIGTERM prints one line (status 130)."""
     args = build_parser().parse_args(argv)
-    with _sigterm_interrupts():
+    with _sigterm_interrupts(), _one_line_warnings():
         try:
             return int(args.func(args))
         except KeyboardInterrupt:
@@ -477,6 +478,25 @@ def main(argv: Sequence[str] | None = None) -> int:
                 f"webmbs: error: {printable(where + (exc.strerror or str(exc)))}", file=sys.stderr
             )
             return 2
+
+
+@contextlib.contextmanager
+def _one_line_warnings() -> Iterator[None]:
+    """Warnings shown while a command runs take one line: ``webmbs: warning: Class:
+    message`` for webmbs's own, ``warning: file:line: Class: message`` for others."""
+    previous = warnings.formatwarning
+
+    def one_line(message: Any, category: type, filename: str, lineno: int, line: Any = None) -> str:
+        text = f"{category.__name__}: {message}"
+        if category.__module__.split(".")[0] == "webmbs":
+            return f"webmbs: warning: {printable(text)}\n"
+        return f"warning: {filename}:{lineno}: {printable(text)}\n"
+
+    warnings.formatwarning = one_line
+    try:
+        yield
+    finally:
+        warnings.formatwarning = previous
 
 
 #: the signal (SIGINT, SIGTERM) that interrupted the running command, or None
