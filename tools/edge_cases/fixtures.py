@@ -42,7 +42,7 @@ def build(p):
 
 SLOW_MODEL = OK_MODEL.replace('(60.0, "s"', '(20000.0, "s"').replace(
     'wm.Simulation(system, frame="orbital")',
-    'wm.Simulation(system, frame="orbital", solver=wm.SolverSettings(step=0.05, '
+    'wm.Simulation(system, frame="orbital", solver=wm.SolverSettings(step=0.02, '
     "output_interval=5.0))",
 )
 
@@ -63,9 +63,10 @@ CASES_MODULE = '''"""A cheap study case for the audit."""
 from webmbs.studies.metrics import declare_metrics
 
 
-@declare_metrics(y=("m", "scale * x^2"))
-def square(x, *, scale=1.0):
-    return {"y": scale * x * x}
+@declare_metrics(y=("m", "scale * x^2"), stable=("", "y < 2"))
+def square(x, y0=0.0, z0=0.0, *, scale=1.0):
+    y = scale * x * x + y0 + z0
+    return {"y": y, "stable": y < 2.0}
 '''
 
 

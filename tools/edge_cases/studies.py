@@ -64,8 +64,8 @@ SPECS = {
         CASE
         + '[design]\nkind = "grid"\npoints = 1000\n'
         + PARAM
-        + '[parameters.y]\nunit = "m"\nlow = 1.0\nhigh = 2.0\n'
-        + '[parameters.z]\nunit = "m"\nlow = 1.0\nhigh = 2.0\n',
+        + '[parameters.y0]\nunit = "m"\nlow = 1.0\nhigh = 2.0\n'
+        + '[parameters.z0]\nunit = "m"\nlow = 1.0\nhigh = 2.0\n',
         "",
         ("points", "cases", "design"),
     ),
