@@ -180,6 +180,22 @@ def elements_from_state(
     v_vec = check.vector3("v", v, "m/s")
     mu = check.positive("mu", mu, "m^3/s^2")
     body_radius = check.non_negative("body_radius", body_radius, "m")
+    try:
+        with np.errstate(over="raise", invalid="raise", divide="raise", under="ignore"):
+            return _elements(r_vec, v_vec, mu, body_radius)
+    except (FloatingPointError, OverflowError, InputError) as exc:
+        if isinstance(exc, InputError) and ("'r'" in str(exc) or "'v'" in str(exc)):
+            raise
+        raise InputError(
+            f"'r' {r_vec.tolist()} m and 'v' {v_vec.tolist()} m/s (with 'mu' {mu!r}) must "
+            f"give finite osculating elements ({exc})"
+        ) from None
+
+
+def _elements(
+    r_vec: np.ndarray, v_vec: np.ndarray, mu: float, body_radius: float
+) -> OsculatingElements:
+    """The elements of a checked state (any overflow raises)."""
     r_norm = float(np.linalg.norm(r_vec))
     if r_norm == 0.0:
         raise InputError("'r' must be a non-zero position [m] (got [0.0, 0.0, 0.0])")

@@ -246,6 +246,12 @@ class Orbit:
                 "parabolic and hyperbolic trajectories are not orbits a tether system starts "
                 "on (use elements_from_state)"
             )
+        if not osc.perigee_radius > body.radius:
+            raise InputError(
+                f"the state 'r', 'v' must be on an orbit above the surface of {body.name}: its "
+                f"perigee radius {osc.perigee_radius!r} m is below the radius "
+                f"{body.radius!r} m"
+            )
         return cls(
             semi_major_axis=osc.semi_major_axis,
             eccentricity=osc.eccentricity,

@@ -263,7 +263,7 @@ def fits_in_memory(
     wanted = _bytes(need, value)
     if wanted <= budget:
         return
-    largest = _largest_fitting(need, budget, minimum, value)
+    largest = largest_fitting(need, budget, minimum, value)
     raise InputError(
         f"'{name}' must be <= {largest} on this machine (got {short_value(value)}): {what} "
         f"needs {_about(wanted)} of memory, more than {MEMORY_SHARE:.0%} of the "
@@ -271,7 +271,7 @@ def fits_in_memory(
     )
 
 
-def _largest_fitting(need: Callable[[int], float], budget: float, low: int, high: int) -> int:
+def largest_fitting(need: Callable[[int], float], budget: float, low: int, high: int) -> int:
     """The largest k in [low, high) with need(k) <= budget (low if none), by bisection."""
     if _bytes(need, low) > budget:
         return low

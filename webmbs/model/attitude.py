@@ -12,11 +12,14 @@ motion, and alpha is the elevation above the orbit plane.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from webmbs import validators as v
+from webmbs.errors import InputError as v_error
 
 
 @dataclass(frozen=True)
@@ -151,3 +154,96 @@ class LineStart:
         if attitude.prestretch:
             pull = float(du @ du) + orbit.mu / radius**3 * (3.0 * u[0] ** 2 - 1.0)
         return cls(np.asarray(r_c), np.asarray(v_c), lvlh_basis(r_c, v_c), u, du, pull)
+
+
+#: Largest strain a prestretched tether may start at [-]: no tether fibre stretches by half
+#: and stays linear (the run's own blow-up test stops at the same strain).
+MAX_START_STRAIN = 0.5
+
+#: Upper end of the search for the largest rate a line can carry [1/s^2].
+MAX_RATE_SQ = 1e300
+
+
+def start_strain(masses: np.ndarray, rest: np.ndarray, k: np.ndarray, rate_sq: float) -> float:
+    """Largest segment strain [-] of the quasi-static start of :func:`line_offsets` (inf if
+    the line has no equilibrium at that rate)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        _, tension = line_offsets(masses, rest, k, rate_sq)
+        strain = float(np.max(tension / (k * rest))) if len(rest) else 0.0
+    return strain if np.isfinite(strain) else math.inf
+
+
+def check_start_strain(
+    attitude: Attitude,
+    line: LineStart,
+    masses: np.ndarray,
+    rest: np.ndarray,
+    k: np.ndarray,
+    length: float,
+    mu: float,
+) -> None:
+    """Refuse a start the line cannot hold (strain beyond :data:`MAX_START_STRAIN`): naming
+    ``length`` if the gravity gradient alone stretches it so, else ``psi_rate`` with the
+    range of rates it can carry from this attitude."""
+    if start_strain(masses, rest, k, line.axial_rate_sq) <= MAX_START_STRAIN:
+        return
+    radius = float(np.linalg.norm(line.com_position))
+    gradient = mu / radius**3 * (3.0 * float(line.direction[0]) ** 2 - 1.0)
+    if start_strain(masses, rest, k, max(gradient, 0.0)) > MAX_START_STRAIN:
+        raise v_error(
+            f"'length' {length!r} m is too long for this tether to hang in the gravity "
+            f"gradient: the quasi-static tension would stretch it by more than "
+            f"{MAX_START_STRAIN:.0%} at t = 0 (shorten it, or give a stiffer tether)"
+        )
+    highest = min(line.axial_rate_sq, MAX_RATE_SQ)
+    top = math.sqrt(max(_largest_rate_sq(masses, rest, k, highest) - gradient, 0.0))
+    top = math.sqrt(max(top * top - attitude.alpha_rate * attitude.alpha_rate, 0.0))
+    top /= math.cos(attitude.alpha)
+    r, vel = line.com_position, line.com_velocity
+    frame_rate = float(np.linalg.norm(np.cross(r, vel))) / float(r @ r)
+    raise v_error(
+        f"'psi_rate' {attitude.psi_rate!r} rad/s (alpha_rate {attitude.alpha_rate!r} rad/s) "
+        f"spins the tether too fast to start: its quasi-static tension would stretch it by "
+        f"more than {MAX_START_STRAIN:.0%} (or has no equilibrium); from this attitude it "
+        f"can carry 'psi_rate' from about {-top - frame_rate:.4g} to {top - frame_rate:.4g} "
+        "rad/s (or give prestretch=False and let the run check its strain)"
+    )
+
+
+def _largest_rate_sq(masses: np.ndarray, rest: np.ndarray, k: np.ndarray, high: float) -> float:
+    """The largest axial rate squared in [0, high] the line starts at within the strain
+    limit [1/s^2] (bisection)."""
+    low = 0.0
+    for _ in range(60):
+        mid = 0.5 * (low + high)
+        if start_strain(masses, rest, k, mid) <= MAX_START_STRAIN:
+            low = mid
+        else:
+            high = mid
+    return low
+
+
+def check_start_velocities(attitude: Attitude, velocities: np.ndarray) -> None:
+    """Refuse rates whose rigid motion gives the nodes non-finite velocities."""
+    if not np.all(np.isfinite(velocities)):
+        raise v_error(
+            f"'psi_rate' {attitude.psi_rate!r} and 'alpha_rate' {attitude.alpha_rate!r} rad/s "
+            "give the tether's nodes non-finite velocities at t = 0"
+        )
+
+
+def check_above_surface(line: LineStart, offsets: np.ndarray, length: float, body: Any) -> None:
+    """Refuse a straight line from ``offsets[0]`` to ``offsets[-1]`` along the tether that
+    passes inside the body (a node below the surface, or the line through the body)."""
+    r = line.com_position
+    u = line.basis @ line.direction
+    if not np.all(np.isfinite(offsets)):
+        raise v_error(f"'length' {length!r} m is too long to place the tether's nodes")
+    closest = float(np.clip(-(r @ u), offsets.min(), offsets.max()))
+    depth = float(np.linalg.norm(r + closest * u))
+    if depth <= body.radius:
+        raise v_error(
+            f"'length' {length!r} m puts the tether below the surface of {body.name} at t = 0: "
+            f"its line passes {depth!r} m from the centre, the surface is at "
+            f"{body.radius!r} m (shorten the tether's 'length' or raise the orbit)"
+        )

@@ -25,7 +25,14 @@ import numpy as np
 
 from webmbs import validators as v
 from webmbs.errors import InputError
-from webmbs.model.attitude import Attitude, LineStart, line_offsets
+from webmbs.model.attitude import (
+    Attitude,
+    LineStart,
+    check_above_surface,
+    check_start_strain,
+    check_start_velocities,
+    line_offsets,
+)
 from webmbs.model.bodies import PointMass, RigidBody
 from webmbs.model.deployment import Reel
 from webmbs.model.events import Release, release_cut
@@ -220,6 +227,12 @@ class MMET:
             raise InputError(
                 f"'tether_b' must be a Tether or None (got {type(self.tether_b).__name__})"
             )
+        shortest = min(t.length for t in self.arms)
+        if not self.hub_radius < shortest:
+            raise InputError(
+                f"'hub_radius' must be < the shortest arm's tether length {shortest!r} [m] "
+                f"(got {self.hub_radius!r})"
+            )
         if self.reel is not None:
             if not isinstance(self.reel, Reel):
                 raise InputError(f"'reel' must be a Reel or None (got {type(self.reel).__name__})")
@@ -276,13 +289,24 @@ class MMET:
         rest = np.array([*rest_a, len_b + gap, *[len_b] * (nb - 1)])
         k_line = np.array([*k_a, k_seg_b * (1 + gap / len_b), *[k_seg_b] * (nb - 1)])
         line = LineStart.of(self.orbit, self.attitude)
+        check_start_strain(
+            self.attitude,
+            line,
+            line_masses,
+            rest,
+            k_line,
+            arm_a.length + arm_b.length,
+            self.orbit.mu,
+        )
         s, _ = line_offsets(line_masses, rest, k_line, line.axial_rate_sq)
+        check_above_surface(line, s, arm_a.length + arm_b.length, self.orbit.body)
         basis, u_l = line.basis, line.direction
         u, du = basis @ u_l, basis @ line.direction_rate
         r_c, v_c = line.com_position, line.com_velocity
         centre = na  # index of the facility on the line
         positions = r_c + np.outer(s, u)
         velocities = v_c + np.outer(s, du)
+        check_start_velocities(self.attitude, velocities)
         if self.reel is not None:
             velocities += np.outer(self._payout_velocity(line_masses, centre), u)
         node_rows = [i for i in range(len(s)) if i != centre]

@@ -14,7 +14,14 @@ import numpy as np
 
 from webmbs import validators as v
 from webmbs.errors import InputError
-from webmbs.model.attitude import Attitude, LineStart, line_offsets
+from webmbs.model.attitude import (
+    Attitude,
+    LineStart,
+    check_above_surface,
+    check_start_strain,
+    check_start_velocities,
+    line_offsets,
+)
 from webmbs.model.bodies import PointMass
 from webmbs.model.deployment import Reel
 from webmbs.model.events import Release, release_cut
@@ -109,21 +116,17 @@ class TetherSystem:
         rest = np.full(n_seg, free / n_seg)
         k = np.full(n_seg, t.axial_stiffness * n_seg / free)
         line = LineStart.of(self.orbit, self.attitude)
+        check_start_strain(self.attitude, line, masses, rest, k, t.length, self.orbit.mu)
         s, _ = line_offsets(masses, rest, k, line.axial_rate_sq)
+        check_above_surface(line, s, t.length, self.orbit.body)
         u = line.basis @ line.direction
         positions = line.com_position + np.outer(s, u)
         velocities = line.com_velocity + np.outer(s, line.basis @ line.direction_rate)
+        check_start_velocities(self.attitude, velocities)
         drives = ()
         if self.reel is not None:
             velocities += np.outer(self._payout_velocity(masses), u)
             drives = (self._drive(),)
-        lowest = float(np.min(np.linalg.norm(positions, axis=1)))
-        if lowest <= self.orbit.body.radius:
-            raise InputError(
-                f"the tether reaches below the surface of {self.orbit.body.name} at t = 0: its "
-                f"lowest node is at radius {lowest!r} m, the surface at "
-                f"{self.orbit.body.radius!r} m (shorten 'tether.length' or raise the orbit)"
-            )
         segments = np.column_stack([np.arange(n_seg), np.arange(1, n_seg + 1)])
         damping = segment_damping(k, masses[:-1], masses[1:], t.damping_ratio)
         area = np.nan if t.area is None else t.area

@@ -50,6 +50,22 @@ def _material(value: Material | str) -> Material:
     )
 
 
+#: Shortest cell edge a generator makes [m] (the topology check takes threads shorter
+#: than 1e-12 of a web of 1 m or less as zero-length).
+MIN_CELL = 1e-6
+
+
+def _cell(name: str, side: float, n: int) -> float:
+    """The cell edge ``side / n`` [m], refused below :data:`MIN_CELL`."""
+    h = side / n
+    if not h >= MIN_CELL:
+        raise InputError(
+            f"'{name}' / 'divisions' must give cells of at least {MIN_CELL!r} m "
+            f"(got side {side!r} m, {n} divisions: {h!r} m)"
+        )
+    return h
+
+
 class _Net:
     """Nodes, threads (pair -> kind, first one kept) and cells while a generator builds."""
 
@@ -118,11 +134,13 @@ def square_web(
     """
     side = v.positive("side", side, "m")
     n = v.integer_at_least("divisions", divisions, 1)
+    diagonals, radials = v.flag("diagonals", diagonals), v.flag("radials", radials)
+    corner_tethers = v.flag("corner_tethers", corner_tethers)
     # (n + 1)^2 nodes and at most 4 threads per node (mesh, both diagonals, spokes)
     v.fits_in_memory(
         "divisions", n, lambda k: v.model_bytes(5 * (k + 1) ** 2), "a square web that fine"
     )
-    h = side / n
+    h = _cell("side", side, n)
     if hub_size is None:
         k = n % 2
     else:
@@ -196,10 +214,12 @@ def triangular_web(
     """
     side = v.positive("side", side, "m")
     n = v.integer_at_least("divisions", divisions, 1)
+    radials, corner_tethers = v.flag("radials", radials), v.flag("corner_tethers", corner_tethers)
     # (n + 1)(n + 2) / 2 nodes, 3 n (n + 1) / 2 mesh threads and the spokes
     v.fits_in_memory(
         "divisions", n, lambda k: v.model_bytes(2 * (k + 1) * (k + 2)), "a triangular web that fine"
     )
+    _cell("side", side, n)
     radius = side / math.sqrt(3.0)
     a, b, c = (radius * np.array([math.cos(t), math.sin(t)]) for t in np.radians([90, 210, 330]))
     net = _Net()

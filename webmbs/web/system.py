@@ -140,7 +140,8 @@ class WebSystem:
             )
         object.__setattr__(self, "spin_rate", v.real("spin_rate", self.spin_rate, "rad/s"))
         n_corners = len(mesh.corners)
-        if np.ndim(self.corner_masses) == 0:
+        given = v.numeric_array("corner_masses", self.corner_masses, "a real number", "kg")
+        if given.ndim == 0:
             each = v.non_negative("corner_masses", self.corner_masses, "kg")
             if each > 0.0 and n_corners == 0:
                 raise InputError(
