@@ -29,9 +29,12 @@ Exudyn integrates every model; these records only choose how. The default rule
 from __future__ import annotations
 
 import math
+import os
+import warnings
 from dataclasses import dataclass
 
 from webmbs import validators as v
+from webmbs.errors import WebmbsWarning
 
 METHODS = ("RK44", "GeneralizedAlpha")
 THREAD_LAWS = ("auto", "symbolic", "active_set")
@@ -50,7 +53,10 @@ class SolverSettings:
             in [0, 1] (1 = no damping).
         newton_relative_tolerance, newton_absolute_tolerance: Newton tolerances of the
             implicit solver [-], [N].
-        threads: Exudyn worker threads (>= 1).
+        threads: Exudyn worker threads (>= 1). More than the cores this process may run
+            on (:func:`usable_cores`) is clamped to that number with a
+            :class:`~webmbs.errors.WebmbsWarning`: extra threads only contend for the same
+            cores, and a settings file written on a larger machine still runs here.
         max_strain: a segment stretched beyond ``(1 + max_strain)`` times its rest length
             is taken as a blow-up and stops the run [-].
         thread_law: how segments between point masses stay tension-only: ``"symbolic"``
@@ -143,7 +149,7 @@ class SolverSettings:
         )
         for name in ("newton_relative_tolerance", "newton_absolute_tolerance", "max_strain"):
             object.__setattr__(self, name, v.positive(name, getattr(self, name)))
-        object.__setattr__(self, "threads", v.integer_at_least("threads", self.threads, 1))
+        object.__setattr__(self, "threads", _clamped_threads(self.threads))
 
     @property
     def engine_thread_law(self) -> str:
@@ -156,6 +162,29 @@ class SolverSettings:
     def steps_per_output(self) -> int:
         """Whole number of steps between samples."""
         return max(1, round(self.output_interval / self.step))
+
+
+def usable_cores() -> int:
+    """Cores this process may run on (its CPU affinity, else ``os.cpu_count()``)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def _clamped_threads(threads: object) -> int:
+    """``threads`` >= 1, clamped to :func:`usable_cores` with a warning."""
+    n = v.integer_at_least("threads", threads, 1)
+    cores = usable_cores()
+    if n > cores:
+        warnings.warn(
+            f"'threads' = {v.short_value(n)} is more than the {cores} cores available: "
+            f"using {cores}",
+            WebmbsWarning,
+            stacklevel=4,
+        )
+        return cores
+    return n
 
 
 AXIAL_STEP_FACTOR = 0.5  # h * omega_max of the default RK44 step (RK4 is stable to 2.83)
@@ -190,7 +219,12 @@ def default_solver(
             kept at or below ``REEL_STEP_FACTOR / coupling_frequency`` so that the coupling
             is stable.
     """
-    v.positive("orbit_period", orbit_period, "s")
+    highest_frequency = v.non_negative("highest_frequency", highest_frequency, "rad/s")
+    orbit_period = v.positive("orbit_period", orbit_period, "s")
+    v.one_of("frame", frame, ("inertial", "orbital", "hill"))
+    samples_per_orbit = v.integer_at_least("samples_per_orbit", samples_per_orbit, 1)
+    eccentricity = v.non_negative("eccentricity", eccentricity)
+    coupling_frequency = v.non_negative("coupling_frequency", coupling_frequency, "rad/s")
     accurate = math.inf if highest_frequency <= 0 else AXIAL_STEP_FACTOR / highest_frequency
     explicit_step = min(accurate, orbit_period / 2000.0)
     explicit_only = frame == "inertial" or eccentricity > NEAR_CIRCULAR
@@ -201,5 +235,11 @@ def default_solver(
     if coupling_frequency > 0.0:
         step = min(step, REEL_STEP_FACTOR / coupling_frequency)
     interval = orbit_period / samples_per_orbit
+    if not math.isfinite(interval / step):
+        raise v.InputError(
+            f"'highest_frequency' {highest_frequency!r} [rad/s] (or 'coupling_frequency' "
+            f"{coupling_frequency!r}) needs a step {step!r} s too small to count the steps of "
+            f"an orbit of {orbit_period!r} s"
+        )
     interval = max(1, round(interval / step)) * step
     return SolverSettings(method=method, step=step, output_interval=interval)
