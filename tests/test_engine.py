@@ -133,9 +133,11 @@ def test_blow_up_stops_with_partial_results(dumbbell):
         frame="inertial",
         solver=wm.SolverSettings(method="RK44", step=step, output_interval=10 * step),
     )
-    with pytest.warns(wm.AccuracyWarning, match="may be beyond RK44's stability"):
-        with pytest.raises(wm.DivergenceError) as err:
-            sim.run(orbits=1.0)
+    with (
+        pytest.warns(wm.AccuracyWarning, match="may be beyond RK44's stability"),
+        pytest.raises(wm.DivergenceError) as err,
+    ):
+        sim.run(orbits=1.0)
     partial = err.value.partial
     assert "stopped" in str(err.value) or "diverged" in str(err.value)
     assert not partial.complete and 1 <= len(partial.time) < 280

@@ -337,8 +337,24 @@ def describe_file(path: str | Path) -> str:
         lines.append("model parameters: " + json.dumps(meta["parameters"])[:2000])
     if meta.get("cut_times_s"):
         lines.append(f"cuts: {meta['cut_times_s']}")
+    lines += _trust_lines(meta)
     lines += summary.lines()
     return "\n".join(printable(line) for line in lines)
+
+
+def _trust_lines(meta: dict) -> list[str]:
+    """The run's accuracy warnings and its conservation drift, for ``webmbs info``."""
+    lines = [f"warning: {w}" for w in meta.get("warnings") or [] if isinstance(w, str)]
+    drift = meta.get("conservation")
+    numbers = isinstance(drift, dict) and all(
+        isinstance(drift.get(k), (int, float)) for k in ("per_orbit", "bound")
+    )
+    if numbers and "quantity" in drift:
+        lines.append(
+            f"conservation: {drift['quantity']} drifts {drift['per_orbit']:.3g} of its scale "
+            f"per orbit (bound {drift['bound']:.3g})"
+        )
+    return lines
 
 
 def printable(text: str) -> str:

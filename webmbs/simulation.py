@@ -21,6 +21,7 @@ import numpy as np
 from webmbs import engine
 from webmbs import validators as v
 from webmbs.accuracy import Drift, TimeScales, check_step, drift, energy_scale
+from webmbs.engine.callbacks import CallbackError
 from webmbs.errors import AccuracyWarning, DivergenceError, InputError, SimulationError
 from webmbs.exports.topology import network_topology
 from webmbs.frames import FRAME_NAMES, CoRotatingFrame, InertialFrame, OrbitalFrame, lvlh_basis
@@ -72,6 +73,7 @@ class Simulation:
         break_overloaded: bool = True,
     ) -> None:
         self.break_overloaded = bool(break_overloaded)
+        self._strain_warning: list[str] | None = None  # a run's warnings, while it may add one
         v.one_of("frame", frame, FRAME_NAMES)
         if not hasattr(model, "network") or not isinstance(getattr(model, "orbit", None), Orbit):
             raise InputError(
@@ -95,6 +97,9 @@ class Simulation:
             self.frame: InertialFrame | OrbitalFrame = InertialFrame(mu=self.network.mu)
         else:
             self.frame = OrbitalFrame.for_state(r_c, v_c, self.network.mu, linear=frame == "hill")
+        self.time_scales = TimeScales.of(
+            self.network, model.orbit.mean_motion, model.orbit.eccentricity
+        )
         self.solver = solver or default_solver(
             self.network.highest_axial_frequency(),
             model.orbit.period,
@@ -102,9 +107,7 @@ class Simulation:
             samples_per_orbit,
             model.orbit.eccentricity,
             coupling_frequency=self.network.reel_frequency(),
-        )
-        self.time_scales = TimeScales.of(
-            self.network, model.orbit.mean_motion, model.orbit.eccentricity
+            slow_rate=self.time_scales.slow_rate,
         )
         if self.solver.co_rotation_rate is not None and frame != "orbital":
             raise InputError(
@@ -164,6 +167,7 @@ class Simulation:
             duration = v.positive("orbits", orbits) * self.orbit_period
         duration = v.positive("duration", duration, "s")
         warnings = self._preflight(duration)
+        self._strain_warning = warnings  # _note_breaking_strain appends to it, once
         built = engine.build(
             self.network, self.engine_frame, thread_law=self.solver.engine_thread_law
         )
@@ -172,7 +176,10 @@ class Simulation:
             checks = monitor
 
             def monitor(t: float, *state: Any) -> engine.Stop | None:
-                progress(t, duration)
+                try:
+                    progress(t, duration)
+                except Exception as exc:
+                    raise CallbackError("the progress callback", t, exc) from exc
                 return checks(t, *state)
 
         try:
@@ -183,6 +190,7 @@ class Simulation:
                 monitor,
                 self.network.cuts,
                 self._breaker(built),
+                watch=self._needs_watch(warnings),
             )
         finally:
             built.release()  # the next run in this process gets a clean heap
@@ -209,6 +217,13 @@ class Simulation:
         for text in found:
             _warnings.warn(text, AccuracyWarning, stacklevel=3)
         return found
+
+    def _needs_watch(self, warnings: list[str]) -> bool:
+        """Check an RK44 run between samples when its step may be past RK44's stability
+        or its masses move (drives, robots), the ways a run can go unstable after a
+        stable start; constant springs and masses keep the start's stability."""
+        net = self.network
+        return bool(net.drives or net.robots) or any("RK44's stability" in w for w in warnings)
 
     def _conservation(self, traj: engine.Trajectory, entries: dict) -> Drift | None:
         """The Jacobi integral's (circular reference orbit) or the energy's drift per orbit
@@ -253,6 +268,7 @@ class Simulation:
                 for segments, _ in cut_segments(net, cut_times):
                     ratio[segments] = 0.0  # a released or broken segment may part freely
                 worst = int(np.argmax(ratio))
+                self._note_breaking_strain(t, ratio)
                 if ratio[worst] > limit:
                     return engine.Stop(
                         f"segment {worst} stretched to {ratio[worst]:.3g} times its rest "
@@ -268,6 +284,26 @@ class Simulation:
             return None
 
         return monitor
+
+    def _note_breaking_strain(self, t: float, ratio: np.ndarray) -> None:
+        """Without ``break_overloaded``, warn (once a run) when a segment of known strength
+        passes its breaking strain (strength times area over E A): the unbreakable linear
+        thread is no longer the material."""
+        if self.break_overloaded or self._strain_warning is None:
+            return
+        net = self.network
+        breaking = net.strengths * net.areas / (net.stiffness * net.rest_lengths)
+        over = np.isfinite(breaking) & (ratio > 1.0 + breaking)
+        if over.any():
+            k = int(np.flatnonzero(over)[0])
+            text = (
+                f"segment {k} passed its breaking strain {breaking[k]:.3g} at t = {t:.6g} s "
+                f"(strain {ratio[k] - 1.0:.3g}) with break_overloaded=False: beyond it the "
+                "linear thread is not the material"
+            )
+            _warnings.warn(text, AccuracyWarning, stacklevel=2)
+            self._strain_warning.append(text)
+            self._strain_warning = None
 
     def _breaker(self, built: Any) -> engine.integrate.Breaker | None:
         """Segments whose tension passed their breaking force (material strength times

@@ -161,10 +161,11 @@ def _settings(
 
 
 CHECK_WALL_S = 0.25  # wall time between the state checks inside an output interval [s]
-CHECK_WORK = 80_000  # node-and-segment steps between the checks of an explicit run
-MIN_CHUNK_STEPS = 16  # the fewest steps an explicit chunk holds
-STALL_WALL_S = 10.0  # wall-time window of the implicit solver's step-cut guard [s]
-STALL_MIN_STEPS = 16  # steps that window must hold before it can stop a run
+# steps between RK44's state checks: a step past its stability grows the state 3.8 times
+# at omega h = 3.5, from round-off to metres in about 28 steps
+CHECK_STEPS = 16
+STALL_WALL_S = 60.0  # wall-time window of the implicit solver's step-cut guard [s]
+STALL_MIN_STEPS = 8  # steps that window must hold (over half of it) before it stops a run
 
 
 @dataclass
@@ -204,18 +205,21 @@ class _Run:
             )
             return False
         if self.monitor is not None:
-            stop = self.monitor(
-                sample.time,
-                sample.positions,
-                sample.velocities,
-                sample.latest_bodies,
-                self.cut_times,
-            )
+            try:
+                stop = self._monitor(sample)
+            except CallbackError as exc:  # a user callback inside the monitor (progress)
+                self.end(f"stopped at t = {sample.time:.6g} s: {exc}", failure=exc)
+                return False
             if stop is not None:
                 self.end(f"stopped at t = {sample.time:.6g} s: {stop.reason}", stop.diverged)
                 return False
         self.last_good = sample
         return True
+
+    def _monitor(self, sample: Sample) -> Stop | None:
+        return self.monitor(
+            sample.time, sample.positions, sample.velocities, sample.latest_bodies, self.cut_times
+        )
 
     def read(self, t: float) -> Sample | None:
         """The state at ``t`` [s], or None (the run ended) if a user law failed."""
@@ -395,13 +399,24 @@ def _solver_failed(run: _Run, reason: str) -> None:
         run.end(f"stopped at t = {t:.6g} s: {reason}")
 
 
-def _chunk_steps(per_chunk: int, built: BuiltSystem) -> int:
-    """Steps per explicit chunk: the output interval's, or fewer so that the state is
-    checked about every ``CHECK_WORK`` node-and-segment steps (about ``CHECK_WALL_S`` of
-    wall time at RK44's measured 3 us per node and step; a count, not a clock, so that the
-    chunks, and Exudyn's clock, are the same on every machine)."""
-    work = built.network.n_nodes + built.network.n_segments
-    return int(min(per_chunk, max(MIN_CHUNK_STEPS, CHECK_WORK // max(work, 1))))
+def _explicit_watch(run: _Run) -> Callable[[float], bool]:
+    """RK44's check between samples, called from the pre-step function with every step's
+    start: the state is read and checked every ``CHECK_STEPS`` steps, and whenever
+    ``CHECK_WALL_S`` of wall time has passed; False ends the run. It only reads the state,
+    so a run's results do not depend on it (splitting the SolveSteps chunks instead moved
+    an inertial run by 5e-7 m, Exudyn's clock being a sum of steps). It costs a Python
+    call a step (measured on the 10-segment demo tether, inertial: 6.0 -> 11.2 s with a
+    check every 16 steps), so only runs that need it have it."""
+    count = [0]
+
+    def watch(t: float) -> bool:
+        count[0] += 1
+        if count[0] < CHECK_STEPS:
+            return run.check_due(t)
+        count[0] = 0
+        return run.check_now(t)
+
+    return watch
 
 
 def _solve(engine: Any, run: _Run, settings: Any, to_step: int, h: float) -> tuple[bool, str]:
@@ -410,32 +425,30 @@ def _solve(engine: Any, run: _Run, settings: Any, to_step: int, h: float) -> tup
     try:
         ok = engine.SolveSteps(run.built.mbs, settings)
     except Exception as exc:  # Exudyn raises RuntimeError/SolverError on failure
+        if isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
+            # a signal that landed in Exudyn's C++ comes back as "SolveSteps returned a
+            # result with an exception set"
+            raise KeyboardInterrupt from exc
         return False, str(exc) or type(exc).__name__
     return bool(ok), "the solver did not converge"
 
 
 def _explicit_loop(engine: Any, run: _Run, settings: Any, n_steps: int, per_chunk: int, h: float):
-    """RK44: chunks to every output time, cut shorter (:func:`_chunk_steps`) to check the
-    state between samples far apart. Returns the steps taken."""
-    done, chunk = 0, _chunk_steps(per_chunk, run.built)
+    """RK44: one SolveSteps chunk to every output time (checked between them by
+    :func:`_explicit_watch`). Returns the steps taken."""
+    done = 0
     while done < n_steps:
-        due = min(n_steps, (done // per_chunk + 1) * per_chunk)
-        to = min(due, done + chunk)
+        to = min(n_steps, (done // per_chunk + 1) * per_chunk)
         ok, reason = _solve(engine, run, settings, to, h)
         # Exudyn's step index after a chunk is one past the steps it took
-        taken = int(engine.it.currentStepIndex) - 1
-        done += taken
+        done += int(engine.it.currentStepIndex) - 1
         if run.status is not None:  # the pre-step refused the next step, which Exudyn counted
             done -= 1
             break
         if not ok:
             _solver_failed(run, reason)
             break
-        t = float(engine.it.currentTime)
-        if to == due:
-            if not run.take_sample(t):
-                break
-        elif not run.check_now(t):
+        if not run.take_sample(float(engine.it.currentTime)):
             break
     return done
 
@@ -463,11 +476,15 @@ def integrate(
     monitor: Monitor | None = None,
     cuts=(),
     breaker: Breaker | None = None,
+    watch: bool = False,
 ) -> Trajectory:
     """Integrate ``built`` for ``duration`` [s] with ``solver``; sample every output interval.
 
-    The state is also checked between samples, every ``CHECK_WALL_S`` of wall time, so a
-    blow-up between samples far apart stops the run with the last good state kept. A user
+    The implicit solver's state is also checked between samples, every ``CHECK_WALL_S``
+    of wall time, and with ``watch`` RK44's every ``CHECK_STEPS`` steps (a Python call a
+    step: for steps that may be past RK44's stability, or masses that move, which the
+    caller knows), so a blow-up between samples far apart stops the run with the last
+    good state kept. Without ``watch`` an RK44 run has no Python in its time loop. A user
     law that fails stops the run (``Trajectory.failure``); so does a KeyboardInterrupt
     (status ``"interrupted at t = ..."``). If the very first sample fails, raises
     :class:`~webmbs.errors.SimulationError` with nothing computed.
@@ -514,6 +531,8 @@ def integrate(
     # output time (the same grid, unless Newton halved a step).
     in_step = solver.method != "RK44"
     sampler = _in_step_sampler(run, h, interval, end_time) if in_step else None
+    if not in_step and watch:
+        sampler = _explicit_watch(run)
     _install_pre_step(run, cuts, h, sampler)
     engine = exu.MainSolverExplicit() if not in_step else exu.MainSolverImplicitSecondOrder()
     log = io.StringIO()
