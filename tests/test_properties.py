@@ -171,10 +171,7 @@ STATE = {"r": [7.0e6, 0.0, 0.0], "v": [0.0, 7.5e3, 100.0]}
 @EXAMPLES
 @given(mutate({**STATE, "body": wm.EARTH}))
 def test_orbit_from_state_builds_or_names_the_argument(case):
-    kwargs, name = case
-    if name in ("r", "v"):  # a 3-vector of odd components too
-        pass
-    orbit = build_or_refuse(wm.Orbit.from_state, kwargs, name)
+    orbit = build_or_refuse(wm.Orbit.from_state, *case)
     if orbit is not None:
         assert orbit.eccentricity < 1.0
 
