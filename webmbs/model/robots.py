@@ -96,18 +96,14 @@ class Robot:
         object.__setattr__(self, "speed", speed)
         start = _check(tag, v.non_negative, "start_time", self.start_time, "s")
         object.__setattr__(self, "start_time", start)
-        stop = self.stop_time
-        if isinstance(stop, bool) or not isinstance(stop, (int, float, np.integer, np.floating)):
-            raise InputError(f"{tag}: 'stop_time' must be a real number [s] (got {stop!r})")
-        if not float(stop) > start or math.isnan(stop):
+        stop = _check(tag, v.real_or_inf, "stop_time", self.stop_time, "s")
+        if not stop > start:
             raise InputError(
                 f"{tag}: 'stop_time' must be > start_time = {start!r} [s] (got {stop!r})"
             )
-        object.__setattr__(self, "stop_time", float(stop))
-        acc = self.acceleration
-        if isinstance(acc, bool) or not isinstance(acc, (int, float, np.integer, np.floating)):
-            raise InputError(f"{tag}: 'acceleration' must be a real number [m/s^2] (got {acc!r})")
-        if not float(acc) > 0.0:
+        object.__setattr__(self, "stop_time", stop)
+        acc = _check(tag, v.real_or_inf, "acceleration", self.acceleration, "m/s^2")
+        if not acc > 0.0:
             raise InputError(f"{tag}: 'acceleration' must be > 0 [m/s^2] (got {acc!r})")
         object.__setattr__(self, "acceleration", float(acc))
 
