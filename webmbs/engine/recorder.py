@@ -102,11 +102,16 @@ class Recorder:
     wall0: float = field(default_factory=_time.perf_counter)
 
     def store(self, sample: Sample) -> None:
-        """Keep ``sample``, with the wall time and the switches so far."""
+        """Keep ``sample``, with the wall time and the switches so far (the wall clock
+        starts at the first sample, the state at t = 0)."""
+        now = _time.perf_counter()
+        if not self.samples:
+            self.wall0 = now
         self.samples.append(sample)
-        self.walls.append(_time.perf_counter() - self.wall0)
+        self.walls.append(now - self.wall0)
         if self.built.active_set is not None:
-            self.switches.append(self.built.active_set.switches)
+            # threads switched since the run began (the t = 0 sample is read before it)
+            self.switches.append(self.built.active_set.switches if self.switches else 0)
 
     @property
     def last_time(self) -> float:
