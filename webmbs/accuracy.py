@@ -196,3 +196,38 @@ def drift(
     orbits = max((time[-1] - time[0]) / period, 1e-300)
     floor = 2 * EPS * abs(float(values[0])) * math.sqrt(max(steps, 1) / orbits) / scale
     return Drift(quantity, float(per_orbit), float(scale), max(DRIFT_BOUND, 10.0 * floor))
+
+
+ROBOT_WARN_STEPS = 4.0  # steps per segment a robot's crawl should take, at least
+
+
+def check_robot_speeds(solver: SolverSettings, network: PointMassNetwork) -> list[str]:
+    """Refuse a robot that crosses a segment of its path in less than one step (its mass
+    would skip nodes between the engine's per-step updates), naming ``speed`` and the
+    limit; warn below ``ROBOT_WARN_STEPS`` steps per segment."""
+    from webmbs.model.robots import segment_lookup
+
+    lookup = segment_lookup(network.segments)
+    h = solver.step
+    warnings = []
+    for robot in network.robots:
+        pairs = zip(robot.path[:-1], robot.path[1:], strict=True)
+        shortest = min(float(network.rest_lengths[lookup[(int(p[0]), int(p[1]))]]) for p in pairs)
+        if robot.speed <= 0.0:
+            continue
+        per_segment = shortest / (robot.speed * h)
+        if per_segment < 1.0:
+            raise InputError(
+                f"robot {robot.name!r}: 'speed' must let the step resolve its crawl, at most "
+                f"one {shortest:.4g} m segment a step of {h:.4g} s (<= {shortest / h:.4g} m/s; "
+                f"got {robot.speed!r} m/s); or give step <= "
+                f"{shortest / (ROBOT_WARN_STEPS * robot.speed):.4g} s"
+            )
+        if per_segment < ROBOT_WARN_STEPS:
+            warnings.append(
+                f"robot {robot.name!r} crosses its shortest segment ({shortest:.4g} m) in "
+                f"{per_segment:.3g} steps; speed <= {shortest / (ROBOT_WARN_STEPS * h):.4g} "
+                f"m/s or step <= {shortest / (ROBOT_WARN_STEPS * robot.speed):.4g} s "
+                "resolves it"
+            )
+    return warnings

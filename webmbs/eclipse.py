@@ -90,6 +90,9 @@ def julian_date(moment: datetime) -> float:
     return _UNIX_EPOCH_JD + days
 
 
+EPOCH_SPAN_D = 3.7e6  # Julian dates within +-10 000 years of J2000 [d]
+
+
 def _epoch_jd(epoch: Any) -> float:
     if isinstance(epoch, datetime):
         return julian_date(epoch)
@@ -104,7 +107,9 @@ def _epoch_jd(epoch: Any) -> float:
             "'epoch' must be a datetime (naive = UTC) or a Julian date [d] "
             f"(got {type(epoch).__name__} {epoch!r})"
         )
-    return check.real("epoch", epoch, "d")
+    # the almanac's series (and its precession, a cubic in centuries) hold for a few
+    # thousand years about J2000; far beyond, T**3 overflows
+    return check.in_range("epoch", epoch, JD_J2000 - EPOCH_SPAN_D, JD_J2000 + EPOCH_SPAN_D, "d")
 
 
 def _rot1(angle: float) -> np.ndarray:

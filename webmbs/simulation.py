@@ -20,7 +20,14 @@ import numpy as np
 
 from webmbs import engine
 from webmbs import validators as v
-from webmbs.accuracy import Drift, TimeScales, check_step, drift, energy_scale
+from webmbs.accuracy import (
+    Drift,
+    TimeScales,
+    check_robot_speeds,
+    check_step,
+    drift,
+    energy_scale,
+)
 from webmbs.engine.callbacks import CallbackError
 from webmbs.errors import AccuracyWarning, DivergenceError, InputError, SimulationError
 from webmbs.exports.topology import network_topology
@@ -72,7 +79,7 @@ class Simulation:
         samples_per_orbit: int = 200,
         break_overloaded: bool = True,
     ) -> None:
-        self.break_overloaded = bool(break_overloaded)
+        self.break_overloaded = v.flag("break_overloaded", break_overloaded)
         self._strain_warning: list[str] | None = None  # a run's warnings, while it may add one
         v.one_of("frame", frame, FRAME_NAMES)
         if not hasattr(model, "network") or not isinstance(getattr(model, "orbit", None), Orbit):
@@ -208,6 +215,7 @@ class Simulation:
         """Refuse a step that cannot resolve the model (:func:`webmbs.accuracy.check_step`)
         and collect the warnings of a marginal one, and of events past the run's end."""
         found = check_step(self.solver, self.time_scales)
+        found += check_robot_speeds(self.solver, self.network)
         for cut in self.network.cuts:
             if cut.time is not None and cut.time > duration:
                 found.append(

@@ -295,3 +295,16 @@ def _bytes(need: Callable[[int], float], value: int) -> float:
 def model_bytes(items: float) -> float:
     """Memory of a model of ``items`` nodes plus segments [bytes]."""
     return MODEL_BYTES_PER_ITEM * items
+
+
+def callback_value(name: str, fn: Callable[..., Any], *args: Any, unit: str = "") -> float:
+    """``float(fn(*args))`` for a user function evaluated while a model is built (a
+    profile's length at t = 0, a reel law's slope): an exception it raises, or a value
+    that is not a finite real number, is an InputError naming it, the exception chained."""
+    try:
+        value = fn(*args)
+    except Exception as exc:
+        raise InputError(
+            f"{name} raised {type(exc).__name__}: {exc} (called with {short_value(args)})"
+        ) from exc
+    return real(name, value, unit)

@@ -157,7 +157,7 @@ class Reel:
                     "'profile' must have length(t), rate(t) and acceleration(t) methods "
                     f"(got {type(self.profile).__name__} missing {missing})"
                 )
-            l0 = float(self.profile.length(0.0))
+            l0 = v.callback_value("the profile's length(0)", self.profile.length, 0.0, unit="m")
             if not math.isclose(l0, self.initial_length, rel_tol=1e-9):
                 raise InputError(
                     f"the profile's length at t = 0 must equal 'initial_length' = "
@@ -180,7 +180,7 @@ class Reel:
     def start_rate(self) -> float:
         """Free-length rate at t = 0 [m/s]."""
         if self.profile is not None:
-            return float(self.profile.rate(0.0))
+            return v.callback_value("the profile's rate(0)", self.profile.rate, 0.0, unit="m/s")
         return self.initial_rate
 
     @property

@@ -66,6 +66,7 @@ class EventState:
 
 
 Condition = Callable[[EventState], object]
+RELEASE_ENDS = ("end_a", "end_b", "payload_a", "payload_b")
 
 
 @dataclass(frozen=True)
@@ -91,6 +92,7 @@ class Release:
     angle: float | None = None
 
     def __post_init__(self) -> None:
+        v.one_of("end", self.end, RELEASE_ENDS)
         given = [x is not None for x in (self.time, self.when, self.angle)]
         if sum(given) != 1:
             raise InputError(

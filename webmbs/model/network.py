@@ -17,6 +17,7 @@ import numpy as np
 from webmbs.errors import InputError
 from webmbs.model.events import SegmentCut
 from webmbs.model.robots import Robot, check_robots
+from webmbs.validators import callback_value
 
 
 def _frozen(arr: np.ndarray, dtype: type = float) -> np.ndarray:
@@ -414,8 +415,9 @@ def _law_rate(drive: LengthDrive) -> float:
     slopes = []
     for rate in (0.0, drive.initial_rate):
         delta = max(1e-6, 1e-6 * abs(rate))
-        up = drive.reel.force(0.0, drive.initial_length, rate + delta, 0.0)
-        down = drive.reel.force(0.0, drive.initial_length, rate - delta, 0.0)
+        name = f"drive {drive.name!r}: the reel law's force"
+        up = callback_value(name, drive.reel.force, 0.0, drive.initial_length, rate + delta, 0.0)
+        down = callback_value(name, drive.reel.force, 0.0, drive.initial_length, rate - delta, 0.0)
         slopes.append(abs(up - down) / (2.0 * delta))
     return max(slopes)
 

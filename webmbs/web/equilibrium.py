@@ -44,6 +44,8 @@ from webmbs import validators as v
 from webmbs.errors import InputError, SimulationError
 from webmbs.web.mesh import WebMesh, frozen, node_sequence, per_node
 
+MAX_OMEGA = 1e100  # [rad/s]: far beyond any thread's limit, and omega^2 stays finite
+
 
 @dataclass(frozen=True, eq=False)
 class WebEquilibrium:
@@ -275,6 +277,8 @@ def centrifugal_equilibrium(
     if not isinstance(mesh, WebMesh):
         raise InputError(f"'mesh' must be a WebMesh (got {type(mesh).__name__})")
     omega = v.positive("omega", omega, "rad/s")
+    if omega > MAX_OMEGA:
+        raise InputError(f"'omega' must be <= {MAX_OMEGA:g} [rad/s] (got {omega!r})")
     tol = v.positive("tol", tol)
     max_iterations = v.integer_at_least("max_iterations", max_iterations, 1)
     fixed_nodes, masses = _loads(mesh, node_masses, fixed)
