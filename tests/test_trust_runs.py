@@ -164,7 +164,8 @@ def test_stalled_implicit_run_stops_within_bounded_wall_time(monkeypatch):
 
 def test_spin_from_rest_length_is_not_complete():
     """psi_rate = 1 rad/s from rest length on a 20 km line of E A = 1e6 N: its segments
-    stretch past 1.5 times their rest length (they reported complete at 1.48)."""
+    stretch past 1.5 times their rest length (they reported complete at 1.48), and the
+    default step (the orbit's, 11 steps a spin) is warned about."""
     system = wm.TetherSystem(
         orbit=ORBIT,
         tether=wm.Tether(length=20 * km, axial_stiffness=1e6, mass_per_length=1e-2, n_segments=10),
@@ -172,10 +173,11 @@ def test_spin_from_rest_length_is_not_complete():
         end_b=wm.PointMass(500.0),
         attitude=wm.Attitude(psi_rate=1.0, prestretch=False),
     )
-    sim = wm.Simulation(system)
-    assert sim.solver.step <= 2 * np.pi / (40 * 1.0)  # the default resolves the spin
-    with pytest.raises(wm.DivergenceError, match="times its rest length"):
-        sim.run(duration=60.0)
+    with (
+        pytest.warns(wm.AccuracyWarning, match="resolves the spin"),
+        pytest.raises(wm.DivergenceError, match="times its rest length"),
+    ):
+        wm.Simulation(system).run(duration=60.0)
 
 
 def test_unbreakable_thread_past_its_breaking_strain_warns():

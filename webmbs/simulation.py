@@ -114,7 +114,6 @@ class Simulation:
             samples_per_orbit,
             model.orbit.eccentricity,
             coupling_frequency=self.network.reel_frequency(),
-            slow_rate=self.time_scales.slow_rate,
         )
         if self.solver.co_rotation_rate is not None and frame != "orbital":
             raise InputError(

@@ -197,11 +197,6 @@ AXIAL_STEP_FACTOR = 0.5  # h * omega_max of the default RK44 step (RK4 is stable
 # in payout rate, h omega = 10 gave a noisy exit tension, h omega = 25 went unstable)
 REEL_STEP_FACTOR = 2.0
 
-# steps and samples per period of the fastest slow motion (libration, spin): 40 steps keep a
-# second-order scheme's period error near (2 pi / 40)^2 / 12 = 0.2 %, 8 samples draw it
-SLOW_STEPS = 40
-SLOW_SAMPLES = 8
-
 NEAR_CIRCULAR = 1e-3  # eccentricity up to which the orbital frame may use the implicit solver
 
 
@@ -212,7 +207,6 @@ def default_solver(
     samples_per_orbit: int = 200,
     eccentricity: float = 0.0,
     coupling_frequency: float = 0.0,
-    slow_rate: float = 0.0,
 ) -> SolverSettings:
     """The default integrator for a model (see the module docstring for the rule).
 
@@ -226,10 +220,6 @@ def default_solver(
             the integrator (a reel drum against its tether) [rad/s]; any method's step is
             kept at or below ``REEL_STEP_FACTOR / coupling_frequency`` so that the coupling
             is stable.
-        slow_rate: the rate of the fastest slow motion (libration, spin) [rad/s]
-            (:class:`webmbs.accuracy.TimeScales`); any method's step is kept at or below
-            1/``SLOW_STEPS`` of its period, and the samples at or below 1/``SLOW_SAMPLES``
-            of it, so that a fast spin is resolved and not aliased.
     """
     highest_frequency = v.non_negative("highest_frequency", highest_frequency, "rad/s")
     orbit_period = v.positive("orbit_period", orbit_period, "s")
@@ -247,9 +237,6 @@ def default_solver(
     if coupling_frequency > 0.0:
         step = min(step, REEL_STEP_FACTOR / coupling_frequency)
     interval = orbit_period / samples_per_orbit
-    if slow_rate > 0.0:
-        step = min(step, 2.0 * math.pi / (SLOW_STEPS * slow_rate))
-        interval = min(interval, 2.0 * math.pi / (SLOW_SAMPLES * slow_rate))
     if not math.isfinite(interval / step):
         raise v.InputError(
             f"'highest_frequency' {highest_frequency!r} [rad/s] (or 'coupling_frequency' "
