@@ -113,3 +113,16 @@ def test_raising_progress_callback_is_named():
     with pytest.raises(wm.SimulationError, match="the progress callback failed") as err:
         wm.Simulation(system).run(duration=60.0, progress=lambda t, d: 1 / 0)
     assert isinstance(err.value.__cause__, ZeroDivisionError)
+
+
+def test_a_run_too_long_to_store_is_refused_before_it_starts():
+    """run(1e12) built a chunk list of 3.6e10 entries (MemoryError after seconds); the
+    samples are now counted, not listed, and the refusal names both knobs."""
+    system = wm.TetherSystem(
+        wm.Orbit.circular(altitude=400 * km),
+        wm.Tether(length=2 * km, axial_stiffness=1e6, mass_per_length=0.0),
+        wm.PointMass(500.0),
+        wm.PointMass(500.0),
+    )
+    with pytest.raises(wm.InputError, match=r"'output_interval'.*3.58e\+10 samples.*'duration'"):
+        wm.Simulation(system).run(duration=1e12)

@@ -31,9 +31,9 @@ def check_sample_memory(n_samples: int, n_nodes: int, interval: float) -> None:
     if 2.0 * need > have:
         longest = interval * 4.0 * need / have  # samples in a quarter of the memory
         raise InputError(
-            f"'output_interval' {interval:.6g} s: the run would store {n_samples} samples "
+            f"'output_interval' {interval:.6g} s: the run would store {n_samples:.4g} samples "
             f"of {n_nodes} nodes' positions and velocities ({need / 1e9:.3g} GB, twice that "
             f"while the trajectory is assembled), but only {have / 1e9:.3g} GB of memory "
             f"is available; store fewer samples (output_interval >= {longest:.3g} s, or "
-            "fewer samples per spin)"
+            "fewer samples per spin), or give a shorter 'duration'"
         )
