@@ -309,10 +309,12 @@ def interpolated_tip_state(
     """A tip-state callable t -> (r, v) from sampled tip states, for :func:`aim_release`.
 
     ``time`` [s] strictly increasing (N >= 2), ``position`` [m] and ``velocity`` [m/s] of
-    shape (N, 3), e.g. a simulation's tip node. The position is a cubic Hermite spline
-    through the samples *and* their velocities (so it is C1 and consistent with v); the
-    velocity is a not-a-knot cubic spline of the samples. Between samples the error of both
-    is fourth order in the sample spacing. Times outside the samples raise
+    shape (N, 3), Earth-centred inertial, e.g. a simulation's tip node
+    ``results["position"].values[:, k]`` and ``results["velocity"].values[:, k]`` (inertial
+    whatever the simulation's frame; not ``relative_position``). The position is a cubic
+    Hermite spline through the samples *and* their velocities (so it is C1 and consistent
+    with v); the velocity is a not-a-knot cubic spline of the samples. Between samples the
+    error of both is fourth order in the sample spacing. Times outside the samples raise
     :class:`~webmbs.errors.InputError`.
     """
     t_arr = check.real_array("time", time, "s")

@@ -30,7 +30,6 @@ _WHERE = {
     "write_geometry": "geometry",
     "write_snapshot": "snapshot",
     "write_animation": "animation",
-    "write_exports": "bundle",
 }
 
 __all__ = sorted(_WHERE)

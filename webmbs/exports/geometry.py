@@ -15,6 +15,14 @@
 order threads, nodes, bodies, as ``.ply``. Sizes default to fractions of the frame's extent
 (the largest side of the anchors' bounding box [m]) so every model is visible; positions in
 ``"relative"`` (centre of mass, LVLH axes) or ``"inertial"`` coordinates [m].
+
+Precision. GLB vertices and trimesh's PLY vertices are float32, whose spacing is 0.5 m at the
+7e6 m of Earth-centred coordinates: a 20 m web would be drawn 0.25 m off, its threads
+thinner than the rounding. So in ``"inertial"`` coordinates every GLB geometry holds its
+vertices relative to the frame's ``origin`` (the centre of the anchors' bounding box, kept in
+float64 as each scene node's translation, which glTF stores as JSON numbers: a viewer, or
+``trimesh.load(...).to_geometry()``, places them at origin + vertex), and the PLY is written
+here with double-precision vertices. ``"relative"`` coordinates are small: origin 0.
 """
 
 from __future__ import annotations
@@ -102,6 +110,12 @@ def scene_at(
     anchors, bodies = pts.anchors[k], pts.bodies[k]
     allp = np.concatenate([anchors, bodies])
     extent = max(float(np.ptp(allp, axis=0).max()), 1e-3)
+    # float32 vertices near the origin; the origin itself in float64 (module notes)
+    origin = np.zeros(3)
+    if coordinates == "inertial":
+        origin = 0.5 * (allp.min(axis=0) + allp.max(axis=0))
+        anchors, bodies = anchors - origin, bodies - origin
+    place = trimesh.transformations.translation_matrix(origin)
     thread_radius = v.positive("thread_radius", thread_radius or 0.004 * extent, "m")
     node_radius = v.positive("node_radius", node_radius or 0.015 * extent, "m")
     body_size = v.positive("body_size", body_size or 0.04 * extent, "m")
@@ -110,25 +124,52 @@ def scene_at(
     if topo.n_segments:
         threads = tubes(anchors[seg[:, 0]], anchors[seg[:, 1]], thread_radius, sides)
         threads.visual.vertex_colors = _colours(results["tension"].values[k], 2 * sides)
-        scene.add_geometry(threads, geom_name="threads")
+        scene.add_geometry(threads, geom_name="threads", transform=place)
         lines = Path3D(
             entities=[Line(points=np.array(pair)) for pair in seg],
             vertices=anchors.copy(),
             process=False,
         )
-        scene.add_geometry(lines, geom_name="thread_lines")
+        scene.add_geometry(lines, geom_name="thread_lines", transform=place)
     masses = pts.node_masses[k]
     scale = node_radius * np.maximum(np.cbrt(masses / max(masses.max(), 1e-300)), 0.3)
     sphere = trimesh.creation.icosphere(subdivisions=1)
     nodes = _placed(sphere, anchors[: topo.n_nodes], scale)
     nodes.visual.vertex_colors = np.tile([[200, 200, 200, 255]], (len(nodes.vertices), 1))
-    scene.add_geometry(nodes, geom_name="nodes")
+    scene.add_geometry(nodes, geom_name="nodes", transform=place)
     if topo.n_bodies:
         box = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
         boxes = _placed(box, bodies, np.full(topo.n_bodies, body_size))
         boxes.visual.vertex_colors = np.tile([[230, 140, 40, 255]], (len(boxes.vertices), 1))
-        scene.add_geometry(boxes, geom_name="bodies")
+        scene.add_geometry(boxes, geom_name="bodies", transform=place)
     return scene
+
+
+def ply_bytes(mesh: trimesh.Trimesh) -> bytes:
+    """A binary little-endian PLY of ``mesh``: double-precision vertices [m] with their
+    RGBA colours, triangle faces (trimesh's own writer rounds vertices to float32)."""
+    verts = np.asarray(mesh.vertices, dtype="<f8")
+    faces = np.asarray(mesh.faces, dtype="<i4")
+    rgba = np.asarray(mesh.visual.vertex_colors, dtype=np.uint8).reshape(len(verts), 4)
+    vertex = np.empty(len(verts), dtype=[("xyz", "<f8", (3,)), ("rgba", "u1", (4,))])
+    vertex["xyz"], vertex["rgba"] = verts, rgba
+    face = np.empty(len(faces), dtype=[("count", "u1"), ("index", "<i4", (3,))])
+    face["count"], face["index"] = 3, faces
+    header = "\n".join(
+        [
+            "ply",
+            "format binary_little_endian 1.0",
+            "comment webmbs export, coordinates [m]",
+            f"element vertex {len(verts)}",
+            *(f"property double {axis}" for axis in "xyz"),
+            *(f"property uchar {c}" for c in ("red", "green", "blue", "alpha")),
+            f"element face {len(faces)}",
+            "property list uchar int vertex_indices",
+            "end_header",
+            "",
+        ]
+    )
+    return header.encode("ascii") + vertex.tobytes() + face.tobytes()
 
 
 def write_geometry(
@@ -157,8 +198,14 @@ def write_geometry(
     if kind == "glb":
         data = scene.export(file_type="glb")
     else:
-        meshes = [g for g in scene.geometry.values() if isinstance(g, trimesh.Trimesh)]
-        data = trimesh.util.concatenate(meshes).export(file_type="ply")
+        meshes = []
+        for name, geometry in scene.geometry.items():  # threads, nodes, bodies
+            transform, _ = scene.graph[name]  # each node is named after its geometry
+            if isinstance(geometry, trimesh.Trimesh):
+                mesh = geometry.copy()
+                mesh.vertices = geometry.vertices + transform[:3, 3]  # float64 (module notes)
+                meshes.append(mesh)
+        data = ply_bytes(trimesh.util.concatenate(meshes))
     make_folder(path.parent, "'path'")
     atomic_write(path, lambda fh: fh.write(data))
     return path
