@@ -294,11 +294,18 @@ def centrifugal_equilibrium(
             partial=result,
         )
     if result.residual > goal:
+        limit = _stretch_limit(mesh, masses)
+        beyond = (
+            f"; omega is above {limit:.4g} rad/s, where threads stretched alike can no longer "
+            "hold the spin (webmbs.web.largest_spin_rate gives the rate they carry)"
+            if omega > limit
+            else ""
+        )
         raise EquilibriumError(
             f"the web's spin equilibrium did not converge at omega = {omega!r} [rad/s]: force "
             f"residual {result.residual:.3g} N after {result.iterations} iterations (wanted "
             f"<= {goal:.3g} N); slack threads {int(result.slack.sum())} of "
-            f"{mesh.n_threads}",
+            f"{mesh.n_threads}{beyond}",
             partial=result,
         )
     return result
@@ -363,6 +370,14 @@ def _holds(mesh: WebMesh, omega: float, masses: np.ndarray, fixed: tuple[int, ..
     return bool(np.all(result.tensions[known] <= strength[known]))
 
 
+def _stretch_limit(mesh: WebMesh, masses: np.ndarray) -> float:
+    """sqrt(sum E A L0 / sum m r^2) [rad/s]: the spin rate at which linear threads all
+    stretched alike can no longer hold the centrifugal load (the uniform-stretch mode)."""
+    radii = np.linalg.norm(mesh.positions[:, :2], axis=1)
+    spin = float(masses @ radii**2)
+    return math.sqrt(float((mesh.axial_stiffness * mesh.rest_lengths).sum()) / spin)
+
+
 def largest_spin_rate(
     mesh: WebMesh,
     omega: float,
@@ -377,10 +392,7 @@ def largest_spin_rate(
     which linear threads stretched alike can no longer hold the centrifugal load), to
     2^-``iterations`` of a decade. 0 if none holds down to 1e-6 of that estimate."""
     fixed_nodes, masses = _loads(mesh, node_masses, fixed)
-    radii = np.linalg.norm(mesh.positions[:, :2], axis=1)
-    estimate = math.sqrt(
-        float((mesh.axial_stiffness * mesh.rest_lengths).sum()) / float(masses @ radii**2)
-    )
+    estimate = _stretch_limit(mesh, masses)
     high = min(float(omega), 2.0 * estimate)
     low = high
     while not _holds(mesh, low, masses, fixed_nodes):
