@@ -46,6 +46,7 @@ from typing import Any, TextIO
 
 from webmbs.errors import InputError, SimulationError, WebmbsError
 from webmbs.modelscript import ModelScript, resolve_parameters
+from webmbs.scripting import positive_int
 
 EXPORT_FORMATS = ("pvd", "glb", "ply", "png", "gif")
 #: the exit status of a command stopped by Ctrl-C or SIGTERM (128 + SIGINT)
@@ -400,16 +401,6 @@ def _positive_float(text: str) -> float:
     return value
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {text!r})")
-    return value
-
-
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     parser = argparse.ArgumentParser(prog="webmbs", description=__doc__.split("\n\n")[0])
@@ -426,7 +417,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="run the benchmarks")
     p.add_argument("--json", help="path of the JSON list of cases")
     p.add_argument(
-        "--repeat", type=_positive_int, default=3, help="best of N runs (default %(default)s)"
+        "--repeat", type=positive_int, default=3, help="best of N runs (default %(default)s)"
     )
     p.add_argument("-k", action="append", help="run only cases whose name contains this")
     p.set_defaults(func=_bench)
@@ -445,7 +436,7 @@ def build_parser() -> argparse.ArgumentParser:
     length.add_argument("--orbits", type=_positive_float, help="run for N orbit periods")
     length.add_argument("--t-end", type=_positive_float, metavar="S", help="run for S seconds")
     p.add_argument("--out", default="out/run", help="output folder (default %(default)s)")
-    p.add_argument("--every", type=_positive_int, help="VTK frame stride (default: <= 200 frames)")
+    p.add_argument("--every", type=positive_int, help="VTK frame stride (default: <= 200 frames)")
     p.add_argument("--gif", action="store_true", help="also write an animation (GIF)")
     p.add_argument("--no-exports", action="store_true", help="results file only")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
@@ -456,8 +447,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", required=True, choices=EXPORT_FORMATS)
     p.add_argument("--out", help="output path (pvd: a folder); default beside RESULT")
     p.add_argument("--frame", type=int, default=-1, help="sample index for glb/ply/png (-1: last)")
-    p.add_argument("--every", type=_positive_int, default=1, help="pvd sample stride")
-    p.add_argument("--max-frames", type=_positive_int, default=60, help="gif frames")
+    p.add_argument("--every", type=positive_int, default=1, help="pvd sample stride")
+    p.add_argument("--max-frames", type=positive_int, default=60, help="gif frames")
     p.add_argument("--coordinates", choices=("relative", "inertial"), default="relative")
     p.set_defaults(func=_export)
 

@@ -26,3 +26,14 @@ def script_args(description: str, argv: Sequence[str] | None = None) -> argparse
     except InputError as exc:  # one line, as argparse reports a bad argument
         parser.exit(2, f"{parser.prog}: error: {exc}\n")
     return args
+
+
+def positive_int(text: str) -> int:
+    """An argparse type: an integer >= 1 (``--workers``, ``--repeat``, ``--every``)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {text!r})")
+    return value

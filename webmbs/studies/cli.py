@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from webmbs.errors import InputError
+from webmbs.scripting import positive_int
 
 if TYPE_CHECKING:  # Dask and matplotlib load only when a study runs
     from webmbs.studies.spec import StudySpec
@@ -33,23 +34,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--workers",
-        type=_positive_int,
+        type=positive_int,
         metavar="N",
         help="local worker processes (default: one per core); runs locally even if the spec "
         "names a scheduler",
     )
     parser.add_argument("--quick", action="store_true", help="the spec's small quick design")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {text!r})")
-    return value
 
 
 def _one_cluster(scheduler: str | None, workers: int | None) -> None:
