@@ -125,7 +125,7 @@ def test_raising_motor_torque_is_wrapped():
         hub_radius=2.0,
         drive=MotorDrive(_RaisingMotor(), counter_inertia=1e3),
     )
-    with pytest.raises(wm.SimulationError, match="motor 0 torque law") as err:
+    with pytest.raises(wm.SimulationError, match="motor 0 torque") as err:
         _run(system, duration=10.0)
     assert isinstance(err.value.__cause__, RuntimeError)
 

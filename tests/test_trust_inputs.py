@@ -126,3 +126,44 @@ def test_a_run_too_long_to_store_is_refused_before_it_starts():
     )
     with pytest.raises(wm.InputError, match=r"'output_interval'.*3.58e\+10 samples.*'duration'"):
         wm.Simulation(system).run(duration=1e12)
+
+
+def test_web_sizes_and_spin_rates_beyond_any_orbit_are_refused():
+    """1e300 m positions made infinite rest lengths; 1e300 rad/s an overflowing spin; an
+    overflowing tie area was blamed on 'thread_diameter'."""
+    from webmbs.web import WebSystem, triangular_web, web_from_graph
+
+    with pytest.raises(wm.InputError, match="'positions' must lie within"):
+        web_from_graph(
+            [(0, 0), (1e300, 0), (0, 1e300)],
+            [(0, 1), (0, 2)],
+            material="kevlar",
+            thread_diameter=1e-3,
+        )
+    with pytest.raises(wm.InputError, match="'side' must be <="):
+        square_web(1e300, 2, material="kevlar", thread_diameter=1e-3)
+    with pytest.raises(wm.InputError, match="'tie_diameter'"):
+        triangular_web(10.0, 2, material="kevlar", thread_diameter=1e-3, tie_diameter=1e300)
+    web = square_web(10.0, 2, material="kevlar", thread_diameter=1e-3)
+    with pytest.raises(wm.InputError, match="'spin_rate' must be within"):
+        WebSystem(wm.Orbit.circular(altitude=400 * km), web, 1e300)
+
+
+def test_default_solver_refuses_an_unbound_eccentricity():
+    with pytest.raises(wm.InputError, match="'eccentricity'"):
+        wm.default_solver(1.0, 5500.0, "orbital", eccentricity=1e300)
+
+
+def test_co_rotation_far_from_the_structure_is_refused():
+    """Co-rotating at 1e6 rad/s diverged with a stretched segment; the guard names the knob."""
+    system = wm.TetherSystem(
+        wm.Orbit.circular(altitude=400 * km),
+        wm.Tether(length=2 * km, axial_stiffness=1e6, mass_per_length=0.0),
+        wm.PointMass(500.0),
+        wm.PointMass(500.0),
+    )
+    solver = wm.SolverSettings(
+        method="GeneralizedAlpha", step=0.5, output_interval=5.0, co_rotation_rate=1e6
+    )
+    with pytest.raises(wm.InputError, match="'co_rotation_rate' 1e\\+06 rad/s turns"):
+        wm.Simulation(system, solver=solver).run(duration=10.0)

@@ -113,7 +113,7 @@ def check_step(solver: SolverSettings, scales: TimeScales) -> list[str]:
             f"per period (got step = {h:.6g} s, {per_period:.3g} steps per period); give "
             f"step <= {period / 40:.4g} s"
         )
-    warnings = []
+    warnings = _co_rotation(solver, scales)
     if per_period < WARN_STEPS_PER_PERIOD:
         warnings.append(
             f"step = {h:.6g} s resolves {what} with only {per_period:.3g} steps per period "
@@ -128,6 +128,33 @@ def check_step(solver: SolverSettings, scales: TimeScales) -> list[str]:
             "the stored samples alias it"
         )
     return warnings
+
+
+def _co_rotation(solver: SolverSettings, scales: TimeScales) -> list[str]:
+    """Co-rotating coordinates turning at W: the structure turns in them at about
+    |W - omega_line| (omega_line its fastest inertial rotation), which the step must
+    resolve as any slow motion (refused naming ``co_rotation_rate``, warned)."""
+    rate = solver.co_rotation_rate
+    if rate is None or rate == 0.0:
+        return []
+    relative = abs(abs(rate) - scales.line_rate)
+    if relative <= scales.slow_rate:
+        return []
+    period = 2.0 * math.pi / relative
+    per_period = period / solver.step
+    what = (
+        f"'co_rotation_rate' {rate:.6g} rad/s turns the coordinates {relative:.4g} rad/s away "
+        f"from the structure's fastest rotation ({scales.line_rate:.4g} rad/s)"
+    )
+    if per_period < REFUSE_STEPS_PER_PERIOD:
+        raise InputError(
+            f"{what}: step = {solver.step:.6g} s takes {per_period:.3g} steps a turn of that; "
+            f"give a co_rotation_rate near {scales.line_rate:.4g} rad/s (the structure's "
+            f"inertial spin) or step <= {period / 40:.4g} s"
+        )
+    if per_period < WARN_STEPS_PER_PERIOD:
+        return [f"{what}: only {per_period:.3g} steps a turn of it"]
+    return []
 
 
 def _explicit_axial(h: float, omega: float) -> list[str]:

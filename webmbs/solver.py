@@ -225,7 +225,7 @@ def default_solver(
     orbit_period = v.positive("orbit_period", orbit_period, "s")
     v.one_of("frame", frame, ("inertial", "orbital", "hill"))
     samples_per_orbit = v.integer_at_least("samples_per_orbit", samples_per_orbit, 1)
-    eccentricity = v.non_negative("eccentricity", eccentricity)
+    eccentricity = v.in_range("eccentricity", eccentricity, 0.0, 1.0, high_open=True)
     coupling_frequency = v.non_negative("coupling_frequency", coupling_frequency, "rad/s")
     accurate = math.inf if highest_frequency <= 0 else AXIAL_STEP_FACTOR / highest_frequency
     explicit_step = min(accurate, orbit_period / 2000.0)

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from webmbs.engine._exudyn import CreateSymbolicUserFunction, esym, exu, items
-from webmbs.engine.callbacks import call_real
+from webmbs.engine.callbacks import call_real, motor_name
 from webmbs.engine.frame_terms import (
     add_frame_terms,
     add_point_source,
@@ -253,7 +253,14 @@ def _add_torques(
                     position = frame.to_inertial(
                         np.array([t]), position[None, None], np.zeros((1, 1, 3))
                     )[0][0, 0]
-            return call_real(f"motor {_k} torque law", _tq.law, t, t, omega, position)
+            return call_real(
+                motor_name(_k),
+                _tq.law,
+                t,
+                t,
+                omega,
+                position,
+            )
 
         marker = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=body_objects[tq.body]))
         rotor_load = mbs.AddLoad(

@@ -73,3 +73,8 @@ def call_bool(name: str, fn: Callable[..., Any], t: float, *args: Any) -> bool:
             raise CallbackError(name, t, ValueError("returned nan, expected True or False"))
         return bool(value)
     raise CallbackError(name, t, TypeError(f"returned {value!r}, expected True or False"))
+
+
+def motor_name(k: int) -> str:
+    """How a failing motor torque is named: the law, its schedule or its eclipse switch."""
+    return f"motor {k} torque (its torque law, schedule or eclipse shadow)"

@@ -11,7 +11,7 @@ import numpy as np
 from webmbs.engine import drives as drive_engine
 from webmbs.engine._exudyn import exu
 from webmbs.engine.builder import BuiltSystem
-from webmbs.engine.callbacks import call_real
+from webmbs.engine.callbacks import call_real, motor_name
 from webmbs.frames import CoRotatingFrame
 
 _OUT = exu.OutputVariableType
@@ -61,7 +61,7 @@ def _torques(built: BuiltSystem, t: float) -> dict[str, np.ndarray]:
     if not built.torque_value:
         return {}
     mbs = built.mbs
-    torque = [call_real(f"motor {k} torque law", f, t, t) for k, f in enumerate(built.torque_value)]
+    torque = [call_real(motor_name(k), f, t, t) for k, f in enumerate(built.torque_value)]
     rates = [
         0.0 if n is None else float(np.ravel(mbs.GetNodeOutput(n, _OUT.Coordinates_t))[0])
         for n in built.stator_nodes

@@ -35,5 +35,5 @@ def check_sample_memory(n_samples: int, n_nodes: int, interval: float) -> None:
             f"of {n_nodes} nodes' positions and velocities ({need / 1e9:.3g} GB, twice that "
             f"while the trajectory is assembled), but only {have / 1e9:.3g} GB of memory "
             f"is available; store fewer samples (output_interval >= {longest:.3g} s, or "
-            "fewer samples per spin), or give a shorter 'duration'"
+            "fewer samples per spin), or give a shorter 'duration' (fewer 'orbits')"
         )

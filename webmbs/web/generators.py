@@ -37,7 +37,7 @@ from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.materials import Material
 from webmbs.materials import material as material_named
-from webmbs.web.mesh import WebMesh
+from webmbs.web.mesh import MAX_SIZE, WebMesh
 
 
 def _material(value: Material | str) -> Material:
@@ -98,6 +98,9 @@ class _Net:
         kinds = tuple(self.threads.values())
         d = v.positive("thread_diameter", diameter, "m")
         d_tie = d if tie_diameter is None else v.positive("tie_diameter", tie_diameter, "m")
+        for name, value in (("thread_diameter", d), ("tie_diameter", d_tie)):
+            if not math.pi / 4.0 * value * value < math.inf:
+                raise InputError(f"'{name}' must give a finite area pi d^2 / 4 [m] (got {value!r})")
         diameters = np.array([d_tie if k == "tie" else d for k in kinds])
         return web_from_graph(
             np.array(self.positions),
@@ -133,6 +136,8 @@ def square_web(
     (:func:`webmbs.validators.fits_in_memory`).
     """
     side = v.positive("side", side, "m")
+    if side > MAX_SIZE:
+        raise InputError(f"'side' must be <= {MAX_SIZE:g} [m] (got {side!r})")
     n = v.integer_at_least("divisions", divisions, 1)
     diagonals, radials = v.flag("diagonals", diagonals), v.flag("radials", radials)
     corner_tethers = v.flag("corner_tethers", corner_tethers)
@@ -213,6 +218,8 @@ def triangular_web(
     Thread diameters [m] as for :func:`square_web`; see the module notes for the hub.
     """
     side = v.positive("side", side, "m")
+    if side > MAX_SIZE:
+        raise InputError(f"'side' must be <= {MAX_SIZE:g} [m] (got {side!r})")
     n = v.integer_at_least("divisions", divisions, 1)
     radials, corner_tethers = v.flag("radials", radials), v.flag("corner_tethers", corner_tethers)
     # (n + 1)(n + 2) / 2 nodes, 3 n (n + 1) / 2 mesh threads and the spokes

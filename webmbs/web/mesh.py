@@ -41,6 +41,9 @@ def _node_tuple(name: str, values: Any, n: int) -> tuple[int, ...]:
     return out
 
 
+MAX_SIZE = 1e12  # [m]: a web far larger than any orbit is a unit mix-up
+
+
 @dataclass(frozen=True, eq=False)
 class WebMesh:
     """A cable net (compared by identity: it holds arrays).
@@ -75,6 +78,11 @@ class WebMesh:
         pos = frozen(v.real_array("positions", self.positions, "m"))
         if pos.ndim != 2 or pos.shape[1] != 3 or len(pos) < 2:
             raise InputError(f"'positions' must have shape (n, 3) with n >= 2 (got {pos.shape})")
+        if np.abs(pos).max() > MAX_SIZE:  # lengths and areas of the net stay finite
+            raise InputError(
+                f"'positions' must lie within {MAX_SIZE:g} m of the origin "
+                f"(got {float(np.abs(pos).max())!r})"
+            )
         n = len(pos)
         raw = np.asarray(self.threads)
         if raw.ndim != 2 or raw.shape[1] != 2 or len(raw) < 1:

@@ -66,7 +66,7 @@ from webmbs.model.mmet import MotorDrive
 from webmbs.model.network import PointMassNetwork, segment_damping
 from webmbs.orbit import Orbit
 from webmbs.solver import AXIAL_STEP_FACTOR, SolverSettings
-from webmbs.web.equilibrium import WebEquilibrium, centrifugal_equilibrium
+from webmbs.web.equilibrium import MAX_OMEGA, WebEquilibrium, centrifugal_equilibrium
 from webmbs.web.hub import check_hub_radius, equivalent_mesh, hub_network, network_path
 from webmbs.web.mesh import WebMesh
 
@@ -139,6 +139,10 @@ class WebSystem:
                 "'mesh' must have a hub node (the spin centre, at its origin) (got hub=None)"
             )
         object.__setattr__(self, "spin_rate", v.real("spin_rate", self.spin_rate, "rad/s"))
+        if abs(self.spin_rate) > MAX_OMEGA:
+            raise InputError(
+                f"'spin_rate' must be within +-{MAX_OMEGA:g} [rad/s] (got {self.spin_rate!r})"
+            )
         n_corners = len(mesh.corners)
         given = v.numeric_array("corner_masses", self.corner_masses, "a real number", "kg")
         if given.ndim == 0:
