@@ -25,18 +25,29 @@ from webmbs.studies.table import StudyTable
 
 
 def check_pairs(
-    pairs: Sequence[Sequence[str]] | None, names: Sequence[str]
+    pairs: Sequence[Sequence[str]] | None, names: Sequence[str], *, where: str = "pairs"
 ) -> list[tuple[str, str]]:
-    """The pairs to map: each two distinct parameter names; None: every pair."""
+    """The pairs to map: each two distinct parameter names; None: every pair. ``where``
+    names the argument (or spec key) in the errors."""
     if pairs is None:
         return list(itertools.combinations(names, 2))
+    if isinstance(pairs, (str, bytes)) or not isinstance(pairs, Sequence):
+        raise InputError(f"'{where}' must be a list of [x, y] parameter-name pairs (got {pairs!r})")
     out = []
     for pair in pairs:
-        if isinstance(pair, str) or len(pair) != 2 or pair[0] == pair[1]:
-            raise InputError(f"each map pair must be two distinct parameter names (got {pair!r})")
+        if (
+            isinstance(pair, (str, bytes))
+            or not isinstance(pair, Sequence)
+            or len(pair) != 2
+            or not all(isinstance(name, str) for name in pair)
+            or pair[0] == pair[1]
+        ):
+            raise InputError(
+                f"each pair in '{where}' must be two distinct parameter names (got {pair!r})"
+            )
         for name in pair:
             if name not in names:
-                raise unknown_name("parameter in a map pair", name, names)
+                raise unknown_name(f"parameter in a '{where}' map pair", name, names)
         out.append((str(pair[0]), str(pair[1])))
     return out
 

@@ -16,7 +16,11 @@
   to ``out_dir/cases/<case_id>.json`` by this process as its result arrives (so the
   workers need no shared file system); ``study.csv`` and ``study.json`` are rewritten
   atomically at most once a second while cases finish and once at the end, so a study
-  killed at any point leaves a consistent (possibly a second stale) table.
+  killed at any point leaves a consistent (possibly a second stale) table. Before any of
+  them (and before a cluster starts) the folder must take a file of :data:`ROOM` bytes:
+  a full disk, a quota or a file-size limit (``ulimit -f``) is refused at once with an
+  :class:`~webmbs.errors.InputError` naming the folder and the reason ("No space left on
+  device", "File too large"), not after the cases have run.
 - **Resume.** Cases whose file exists are not recomputed (``retry_failed=True`` reruns
   the failed ones). A folder holding another study (a different design, case function or
   fixed arguments; ``study.json``'s fingerprint) is refused rather than mixed.
@@ -28,6 +32,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import time
@@ -38,6 +43,7 @@ from typing import Any
 
 from webmbs import validators as v
 from webmbs.errors import InputError
+from webmbs.results import make_folder
 from webmbs.studies.checks import accepts_seed, check_arguments
 from webmbs.studies.design import Design
 from webmbs.studies.metrics import Metric, check_metrics
@@ -54,6 +60,9 @@ from webmbs.studies.target import as_case_function, case_metrics, case_name
 
 #: Least time between two rewrites of the table while cases finish [s].
 TABLE_INTERVAL = 1.0
+#: Bytes a study folder must take before a study starts: a case's record with its
+#: traceback, the table of a few hundred cases, a map (each a few to some tens of KiB).
+ROOM = 64 * 1024
 
 
 def evaluate_case(
@@ -177,6 +186,37 @@ def _start_client(scheduler: str | None, n_workers: int | None) -> tuple[Any, An
     return Client(cluster), cluster
 
 
+def check_room(out: Path, size: int = ROOM) -> None:
+    """Write (and fsync, then remove) a probe file of ``size`` bytes in ``out``; an
+    :class:`InputError` naming ``out`` and the reason if the disk, a quota or the process's
+    file-size limit cannot take it. (Python ignores SIGXFSZ, so a file-size limit is an
+    ``OSError`` of errno EFBIG here, not a killed process.)"""
+    import tempfile
+
+    probe: str | None = None
+    try:
+        fd, probe = tempfile.mkstemp(dir=out, prefix=f".room.webmbs-{os.getpid()}-")
+        try:
+            block = bytes(min(size, 16 * 1024))
+            left = size
+            while left > 0:
+                left -= os.write(fd, block[:left])
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+    except OSError as exc:
+        reason = exc.strerror or str(exc) or type(exc).__name__
+        raise InputError(
+            f"cannot write {str(out)!r}: {reason} (a study folder must take a file of "
+            f"{size // 1024} KiB before the study starts: free some space or choose another "
+            "folder)"
+        ) from exc
+    finally:
+        if probe is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(probe)
+
+
 def _check_out_dir(out: Path, fingerprint: str) -> None:
     header = read_header(out)
     if header is not None and header.get("fingerprint") != fingerprint:
@@ -243,9 +283,10 @@ def run_study(
 
     out = Path(out_dir)
     cases_dir = out / "cases"
-    cases_dir.mkdir(parents=True, exist_ok=True)
+    make_folder(cases_dir, "the study's 'out_dir' cases folder")
     fingerprint = study_fingerprint(design, name, fixed)
     _check_out_dir(out, fingerprint)
+    check_room(out)
     records = load_records(cases_dir, design)
     if retry_failed:
         records = {k: r for k, r in records.items() if r.ok}
@@ -352,4 +393,4 @@ def _run_pending(
             cluster.close()
 
 
-__all__ = ["TABLE_INTERVAL", "dry_first_case", "evaluate_case", "run_study"]
+__all__ = ["ROOM", "TABLE_INTERVAL", "check_room", "dry_first_case", "evaluate_case", "run_study"]

@@ -39,9 +39,10 @@ A relative ``file.py`` in ``case`` is looked up beside the spec file first, then
 working folder. Without a ``[quick]`` table, ``--quick`` keeps at most 4 cases of a random
 design and 2 levels per range of a grid, and writes to ``<out>-quick``.
 
-Every key is checked: an unknown key, or a parameter or fixed argument the case function
-does not take, raises :class:`~webmbs.errors.InputError` naming the closest valid names;
-so do values of the wrong type and a file that cannot be read or is not valid TOML.
+Every key is checked, those of ``[quick]`` and ``[maps]`` too whether or not ``--quick`` is
+given or there are pairs to map: an unknown key, or a parameter or fixed argument the case
+function does not take, raises :class:`~webmbs.errors.InputError` naming the closest valid
+names; so do values of the wrong type and a file that cannot be read or is not valid TOML.
 """
 
 from __future__ import annotations
@@ -212,6 +213,26 @@ def _parameters(raw: Any) -> list[Parameter]:
     return params
 
 
+def _points(where: str, points: Any) -> int | dict[str, int]:
+    """A grid's levels: an integer >= 1, or a table of parameter name -> integer >= 1."""
+    if isinstance(points, dict):
+        return {k: _int(f"{where}.{k}", x, 1) for k, x in points.items()}
+    return _int(where, points, 1)
+
+
+def _quick_table(raw: Any) -> dict[str, Any]:
+    """The ``[quick]`` table, checked whether or not ``--quick`` is given (a bad value is
+    an error of the spec, not a surprise on the first quick run)."""
+    body = _table("quick", raw, QUICK_KEYS)
+    if "n" in body:
+        _int("quick.n", body["n"], 1)
+    if "points" in body:
+        _points("quick.points", body["points"])
+    if "fixed" in body:
+        _typed("quick.fixed", body["fixed"], (dict,), "a table")
+    return body
+
+
 def _design(raw: Any, params: list[Parameter], quick: Mapping[str, Any] | None) -> Design:
     body = _table("design", raw, DESIGN_KEYS)
     if "kind" not in body:
@@ -223,13 +244,9 @@ def _design(raw: Any, params: list[Parameter], quick: Mapping[str, Any] | None) 
     if kind == "grid":
         if "n" in body:
             raise InputError("'design.n' is for random designs; a grid takes 'points'")
-        points = body.get("points", 3)
+        points = _points("design.points", body.get("points", 3))
         if quick is not None:
             points = quick.get("points", _cap(points, QUICK_POINTS))
-        if isinstance(points, dict):
-            points = {k: _int(f"design.points.{k}", x, 1) for k, x in points.items()}
-        else:
-            points = _int("design.points", points, 1)
         return _in_design_table(lambda: grid(params, points, seed=seed))
     if "points" in body:
         raise InputError(f"'design.points' is for a grid; a {kind} design takes 'n'")
@@ -237,7 +254,7 @@ def _design(raw: Any, params: list[Parameter], quick: Mapping[str, Any] | None) 
         raise InputError(f"'design.n' is required for a {kind} design (an integer >= 1)")
     n = _int("design.n", body["n"], 1)
     if quick is not None:
-        n = _int("quick.n", quick.get("n", min(n, QUICK_N)), 1)
+        n = quick.get("n", min(n, QUICK_N))
     make = monte_carlo if kind == "monte_carlo" else latin_hypercube
     return _in_design_table(lambda: make(params, n, seed))
 
@@ -267,13 +284,15 @@ def load_spec(path: str | Path, *, quick: bool = False, dry: bool = True) -> Stu
     for key in ("case", "design", "parameters"):
         if key not in raw:
             raise InputError(f"the study spec {str(path)!r} needs a '{key}' entry")
-    quick_table = _table("quick", raw.get("quick", {}), QUICK_KEYS) if quick else None
+    quick_raw = _quick_table(raw.get("quick", {}))
+    quick_table = quick_raw if quick else None
     case, fn = _resolve_case(raw["case"], path.parent)
     params = _parameters(raw["parameters"])
     fixed = dict(_typed("fixed", raw.get("fixed", {}), (dict,), "a table"))
-    if quick_table is not None and "fixed" in quick_table:
-        fixed.update(_typed("quick.fixed", quick_table["fixed"], (dict,), "a table"))
-    check_arguments(fn, [p.name for p in params], fixed)
+    # the quick fixed arguments must be the case function's too, --quick or not
+    check_arguments(fn, [p.name for p in params], {**fixed, **quick_raw.get("fixed", {})})
+    if quick_table is not None:
+        fixed.update(quick_table.get("fixed", {}))
     design = _design(raw["design"], params, quick_table)
     if dry:
         from webmbs.studies.runner import dry_first_case
@@ -285,7 +304,9 @@ def load_spec(path: str | Path, *, quick: bool = False, dry: bool = True) -> Stu
     pairs = maps.get("pairs")
     if pairs is not None:
         _typed("maps.pairs", pairs, (list,), "a list of [x, y] parameter-name pairs")
-    pair_list = tuple(check_pairs(pairs, names)) if len(names) > 1 else ()
+        pair_list = tuple(check_pairs(pairs, names, where="maps.pairs"))
+    else:  # every pair (none with one parameter)
+        pair_list = tuple(check_pairs(None, names))
     declared = case_metrics(fn)
     metric = _typed("maps.metric", maps.get("metric", "stable"), (str,), "a metric name")
     verdict = _typed("maps.verdict", maps.get("verdict", "stable"), (str,), "a metric name")
