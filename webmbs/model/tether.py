@@ -103,7 +103,11 @@ class Tether:
                 f"area={area!r})"
             )
         if diameter is not None:
-            area = circular_area(diameter)
+            d = v.positive("diameter", diameter, "m")
+            area = math.pi / 4.0 * d**2  # as before issue 16: validated values keep every digit
+            if not 0.0 < area < math.inf:
+                circular_area(d)  # refuses it, naming 'diameter'
+
         area = v.positive("area", area, "m^2")
         for name, value in (
             ("axial_stiffness", material.youngs_modulus * area),

@@ -322,7 +322,8 @@ def web_from_graph(
         d = _per_thread("thread_diameter", thread_diameter, s, "m")
         if (d <= 0).any():
             raise InputError(f"'thread_diameter' must be > 0 [m] (got {float(d.min())!r})")
-        area = math.pi / 4.0 * d * d
+        with np.errstate(over="ignore", under="ignore"):  # refused below, by name
+            area = math.pi / 4.0 * d**2
         if not np.all((area > 0.0) & np.isfinite(area)):
             raise InputError(
                 "'thread_diameter' must give areas pi d^2 / 4 > 0 and finite [m] "
