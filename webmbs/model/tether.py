@@ -104,7 +104,10 @@ class Tether:
             )
         if diameter is not None:
             d = v.positive("diameter", diameter, "m")
-            area = math.pi / 4.0 * d**2  # as before issue 16: validated values keep every digit
+            try:  # pi / 4 d**2 as before issue 16: validated values keep every digit
+                area = math.pi / 4.0 * d**2
+            except OverflowError:
+                area = math.inf
             if not 0.0 < area < math.inf:
                 circular_area(d)  # refuses it, naming 'diameter'
 
