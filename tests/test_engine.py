@@ -264,7 +264,7 @@ def test_a_run_whose_implicit_step_keeps_being_cut_stops_with_its_results(monkey
 
     from webmbs.bench import _web
 
-    integrate_module = __import__("webmbs.engine.integrate", fromlist=["CUT_STEP_RATIO"])
+    integrate_module = __import__("webmbs.engine.checks", fromlist=["CUT_STEP_RATIO"])
     web = _web(6, 4)
     solver = dataclasses.replace(web.solver("orbital", 20, slack=True), max_cut_steps=1)
     sim = wm.Simulation(web, frame="orbital", solver=solver)

@@ -29,6 +29,7 @@ from webmbs.accuracy import (
     energy_scale,
 )
 from webmbs.engine.callbacks import CallbackError
+from webmbs.engine.checks import Breaker, Monitor
 from webmbs.errors import AccuracyWarning, DivergenceError, InputError, SimulationError
 from webmbs.exports.topology import network_topology
 from webmbs.frames import FRAME_NAMES, CoRotatingFrame, InertialFrame, OrbitalFrame, lvlh_basis
@@ -258,7 +259,7 @@ class Simulation:
         rates = {rt.drive.name: np.array([rt.rate]) for rt in built.drives}
         return SegmentLaw.of(self.network, lengths, rates, nodes[None], bodies[None])
 
-    def _monitor(self, built: Any) -> engine.integrate.Monitor:
+    def _monitor(self, built: Any) -> Monitor:
         net = self.network
         frame = self.frame
         limit = 1.0 + self.solver.max_strain
@@ -312,7 +313,7 @@ class Simulation:
             self._strain_warning.append(text)
             self._strain_warning = None
 
-    def _breaker(self, built: Any) -> engine.integrate.Breaker | None:
+    def _breaker(self, built: Any) -> Breaker | None:
         """Segments whose tension passed their breaking force (material strength times
         area) at a sample break there: they carry no load afterwards. None if no segment
         has a known strength."""

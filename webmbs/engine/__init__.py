@@ -6,7 +6,8 @@ Nothing outside this package imports Exudyn. Models hand the engine a
 """
 
 from webmbs.engine.builder import BuiltSystem, build
+from webmbs.engine.checks import Stop
 from webmbs.engine.drives import current_masses
-from webmbs.engine.integrate import Stop, Trajectory, integrate
+from webmbs.engine.integrate import Trajectory, integrate
 
 __all__ = ["BuiltSystem", "Stop", "Trajectory", "build", "current_masses", "integrate"]
