@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import itertools
 import time as _time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -217,21 +218,23 @@ def _explicit_loop(
 ):
     """RK44: one SolveSteps chunk to every output time (checked between them by
     :func:`~webmbs.engine.checks.explicit_watch`). Returns the steps taken."""
-    done = 0
-    while done < n_steps:
-        to = min(n_steps, (done // per_chunk + 1) * per_chunk)
+    steps = 0
+    # the chunks end at whole multiples of the output interval, and the last at n_steps,
+    # whatever steps Exudyn took in each (its clock is a sum of steps, and a chunk may take
+    # one step fewer or more than the count says)
+    for to in itertools.chain(range(per_chunk, n_steps, per_chunk), (n_steps,)):
         ok, reason = _solve(engine, run, settings, to, h)
         # Exudyn's step index after a chunk is one past the steps it took
-        done += int(engine.it.currentStepIndex) - 1
+        steps += int(engine.it.currentStepIndex) - 1
         if run.status is not None:  # the pre-step refused the next step, which Exudyn counted
-            done -= 1
+            steps -= 1
             break
         if not ok:
             solver_failed(run, reason)
             break
         if not run.take_sample(float(engine.it.currentTime)):
             break
-    return done
+    return steps
 
 
 def _implicit_loop(engine: Any, run: RunState, settings: Any, n_steps: int, h: float) -> int:
