@@ -194,3 +194,17 @@ def test_unbreakable_thread_past_its_breaking_strain_warns():
     with pytest.warns(wm.AccuracyWarning, match="passed its breaking strain"):
         res = sim.run(duration=120.0, raise_on_failure=False)
     assert any("breaking strain" in w for w in res.metadata["warnings"])
+
+
+def test_a_run_that_ends_short_of_its_duration_is_not_complete(monkeypatch):
+    """A chunk loop that stopped a chunk early once reported a 3-orbit run complete a
+    sample short; whatever ends the time loop early, the run says so."""
+    module = importlib.import_module("webmbs.engine.integrate")
+    original = module._explicit_loop
+
+    def first_chunk_only(engine, run, settings, n_steps, per_chunk, h):
+        return original(engine, run, settings, per_chunk, per_chunk, h)
+
+    monkeypatch.setattr(module, "_explicit_loop", first_chunk_only)
+    res = wm.Simulation(_dumbbell(), frame="inertial").run(orbits=0.1, raise_on_failure=False)
+    assert not res.complete and "before the run's end" in res.status

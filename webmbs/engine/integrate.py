@@ -332,6 +332,12 @@ def integrate(
             run.end(f"interrupted at t = {run.recorder.last_time:.6g} s")
         with contextlib.suppress(Exception):
             engine.FinalizeSolver(mbs, settings)
+    last = run.recorder.last_time
+    if run.status is None and abs(last - end_time) > 0.5 * h:  # never "complete" short of it
+        run.end(
+            f"stopped at t = {last:.6g} s: the solver ended {end_time - last:.6g} s before the "
+            f"run's end ({end_time:.6g} s)"
+        )
     return Trajectory(
         **run.recorder.series(),
         steps=steps,
