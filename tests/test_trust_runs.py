@@ -17,13 +17,14 @@ from webmbs.units import deg, km
 ORBIT = wm.Orbit.circular(altitude=400 * km)
 
 
-def _dumbbell(length=2 * km, psi=10 * deg, **attitude) -> wm.TetherSystem:
+def _dumbbell(length=2 * km, psi=10 * deg, releases=(), **attitude) -> wm.TetherSystem:
     return wm.TetherSystem(
         orbit=ORBIT,
         tether=wm.Tether(length=length, axial_stiffness=1e6, mass_per_length=0.0),
         end_a=wm.PointMass(500.0, "a"),
         end_b=wm.PointMass(500.0, "b"),
         attitude=wm.Attitude(psi=psi, **attitude),
+        releases=releases,
     )
 
 
@@ -67,13 +68,7 @@ def test_unforced_run_reports_its_jacobi_drift():
 
 
 def test_release_after_the_end_warns():
-    system = wm.TetherSystem(
-        orbit=ORBIT,
-        tether=wm.Tether(length=2 * km, axial_stiffness=1e6, mass_per_length=0.0),
-        end_a=wm.PointMass(500.0),
-        end_b=wm.PointMass(500.0),
-        releases=(wm.Release("end_b", time=1e9),),
-    )
+    system = _dumbbell(psi=0.0, releases=(wm.Release("end_b", time=1e9),))
     with pytest.warns(wm.AccuracyWarning, match="after the run's end"):
         res = wm.Simulation(system).run(duration=100.0)
     assert res.metadata["cut_times_s"] == {}
@@ -108,14 +103,7 @@ def _interrupting_release():
 
 
 def test_keyboard_interrupt_ends_the_run_with_what_it_computed():
-    system = wm.TetherSystem(
-        orbit=ORBIT,
-        tether=wm.Tether(length=2 * km, axial_stiffness=1e6, mass_per_length=0.0),
-        end_a=wm.PointMass(500.0),
-        end_b=wm.PointMass(500.0),
-        attitude=wm.Attitude(psi=10 * deg),
-        releases=(_interrupting_release(),),
-    )
+    system = _dumbbell(releases=(_interrupting_release(),))
     sim = wm.Simulation(system, samples_per_orbit=1000)
     res = sim.run(orbits=1.0, raise_on_failure=False)
     assert res.status.startswith("interrupted at t = ")
