@@ -29,7 +29,7 @@ from webmbs.accuracy import (
     energy_scale,
 )
 from webmbs.engine.callbacks import CallbackError
-from webmbs.engine.checks import Breaker, Monitor
+from webmbs.engine.checks import CHECK_STEPS, CHECK_STEPS_MOVING_MASS, Breaker, Monitor
 from webmbs.errors import AccuracyWarning, DivergenceError, InputError, SimulationError
 from webmbs.exports.topology import network_topology
 from webmbs.frames import FRAME_NAMES, CoRotatingFrame, InertialFrame, OrbitalFrame, lvlh_basis
@@ -226,12 +226,16 @@ class Simulation:
             _warnings.warn(text, AccuracyWarning, stacklevel=3)
         return found
 
-    def _needs_watch(self, warnings: list[str]) -> bool:
-        """Check an RK44 run between samples when its step may be past RK44's stability
-        or its masses move (drives, robots), the ways a run can go unstable after a
-        stable start; constant springs and masses keep the start's stability."""
+    def _needs_watch(self, warnings: list[str]) -> int:
+        """Steps between an RK44 run's checks between samples (0: none): every
+        ``CHECK_STEPS`` when its step may be past RK44's stability, every
+        ``CHECK_STEPS_MOVING_MASS`` when its masses move (drives, robots), the ways a run
+        can go unstable after a stable start; constant springs and masses keep the start's
+        stability."""
+        if any("RK44's stability" in w for w in warnings):
+            return CHECK_STEPS
         net = self.network
-        return bool(net.drives or net.robots) or any("RK44's stability" in w for w in warnings)
+        return CHECK_STEPS_MOVING_MASS if net.drives or net.robots else 0
 
     def _conservation(self, traj: engine.Trajectory, entries: dict) -> Drift | None:
         """The Jacobi integral's (circular reference orbit) or the energy's drift per orbit

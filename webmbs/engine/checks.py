@@ -40,8 +40,11 @@ Breaker = Callable[[float, np.ndarray, np.ndarray, dict, dict], "list[int]"]
 
 CHECK_WALL_S = 0.25  # wall time between the state checks inside an output interval [s]
 # steps between RK44's state checks: a step past its stability grows the state 3.8 times
-# at omega h = 3.5, from round-off to metres in about 28 steps
+# at omega h = 3.5, from round-off to metres in about 28 steps; masses that move (drives,
+# robots) change the stability over many steps (a check every 16 made the robot frame test
+# 7 -> 22 s)
 CHECK_STEPS = 16
+CHECK_STEPS_MOVING_MASS = 256
 STALL_WALL_S = 60.0  # wall-time window of the implicit solver's step-cut guard [s]
 STALL_MIN_STEPS = 8  # steps that window must hold (over half of it) before it stops a run
 
@@ -226,9 +229,9 @@ def solver_failed(run: RunState, reason: str) -> None:
         run.end(f"stopped at t = {t:.6g} s: {reason}")
 
 
-def explicit_watch(run: RunState) -> Callable[[float], bool]:
+def explicit_watch(run: RunState, every: int) -> Callable[[float], bool]:
     """RK44's check between samples, called from the pre-step function with every step's
-    start: the state is read and checked every ``CHECK_STEPS`` steps, and whenever
+    start: the state is read and checked every ``every`` steps, and whenever
     ``CHECK_WALL_S`` of wall time has passed; False ends the run. It only reads the state,
     so a run's results do not depend on it (splitting the SolveSteps chunks instead moved
     an inertial run by 5e-7 m, Exudyn's clock being a sum of steps). It costs a Python
@@ -238,7 +241,7 @@ def explicit_watch(run: RunState) -> Callable[[float], bool]:
 
     def watch(t: float) -> bool:
         count[0] += 1
-        if count[0] < CHECK_STEPS:
+        if count[0] < every:
             return run.check_due(t)
         count[0] = 0
         return run.check_now(t)

@@ -260,15 +260,15 @@ def integrate(
     monitor: Monitor | None = None,
     cuts=(),
     breaker: Breaker | None = None,
-    watch: bool = False,
+    watch: int = 0,
 ) -> Trajectory:
     """Integrate ``built`` for ``duration`` [s] with ``solver``; sample every output interval.
 
     The implicit solver's state is also checked between samples, every ``CHECK_WALL_S``
-    of wall time, and with ``watch`` RK44's every ``CHECK_STEPS`` steps (a Python call a
+    of wall time, and with ``watch`` > 0 RK44's every ``watch`` steps (a Python call a
     step: for steps that may be past RK44's stability, or masses that move, which the
     caller knows), so a blow-up between samples far apart stops the run with the last
-    good state kept. Without ``watch`` an RK44 run has no Python in its time loop. A user
+    good state kept. Without it an RK44 run has no Python in its time loop. A user
     law that fails stops the run (``Trajectory.failure``); so does a KeyboardInterrupt
     (status ``"interrupted at t = ..."``). If the very first sample fails, raises
     :class:`~webmbs.errors.SimulationError` with nothing computed.
@@ -315,8 +315,8 @@ def integrate(
     # output time (the same grid, unless Newton halved a step).
     in_step = solver.method != "RK44"
     sampler = in_step_sampler(run, h, interval, end_time) if in_step else None
-    if not in_step and watch:
-        sampler = explicit_watch(run)
+    if not in_step and watch > 0:
+        sampler = explicit_watch(run, watch)
     _install_pre_step(run, cuts, h, sampler)
     engine = exu.MainSolverExplicit() if not in_step else exu.MainSolverImplicitSecondOrder()
     log = io.StringIO()
