@@ -81,7 +81,6 @@ class Simulation:
         break_overloaded: bool = True,
     ) -> None:
         self.break_overloaded = v.flag("break_overloaded", break_overloaded)
-        self._strain_warning: list[str] | None = None  # a run's warnings, while it may add one
         v.one_of("frame", frame, FRAME_NAMES)
         if not hasattr(model, "network") or not isinstance(getattr(model, "orbit", None), Orbit):
             raise InputError(
@@ -174,11 +173,10 @@ class Simulation:
             duration = v.positive("orbits", orbits) * self.orbit_period
         duration = v.positive("duration", duration, "s")
         warnings = self._preflight(duration)
-        self._strain_warning = warnings  # _note_breaking_strain appends to it, once
         built = engine.build(
             self.network, self.engine_frame, thread_law=self.solver.engine_thread_law
         )
-        monitor = self._monitor(built)
+        monitor = self._monitor(built, warnings)
         if progress is not None:
             checks = monitor
 
@@ -263,8 +261,11 @@ class Simulation:
         rates = {rt.drive.name: np.array([rt.rate]) for rt in built.drives}
         return SegmentLaw.of(self.network, lengths, rates, nodes[None], bodies[None])
 
-    def _monitor(self, built: Any) -> Monitor:
+    def _monitor(self, built: Any, warnings: list[str]) -> Monitor:
+        """The run's checks at its samples and between them: over-stretch (a blow-up), the
+        central body's surface, and the breaking-strain warning (appended to ``warnings``)."""
         net = self.network
+        note_breaking_strain = self._breaking_strain_note(warnings)
         frame = self.frame
         limit = 1.0 + self.solver.max_strain
         body_radius = self.model.orbit.body.radius
@@ -280,7 +281,7 @@ class Simulation:
                 for segments, _ in cut_segments(net, cut_times):
                     ratio[segments] = 0.0  # a released or broken segment may part freely
                 worst = int(np.argmax(ratio))
-                self._note_breaking_strain(t, ratio)
+                note_breaking_strain(t, ratio)
                 if ratio[worst] > limit:
                     return engine.Stop(
                         f"segment {worst} stretched to {ratio[worst]:.3g} times its rest "
@@ -297,25 +298,32 @@ class Simulation:
 
         return monitor
 
-    def _note_breaking_strain(self, t: float, ratio: np.ndarray) -> None:
-        """Without ``break_overloaded``, warn (once a run) when a segment of known strength
-        passes its breaking strain (strength times area over E A): the unbreakable linear
-        thread is no longer the material."""
-        if self.break_overloaded or self._strain_warning is None:
-            return
+    def _breaking_strain_note(self, warnings: list[str]) -> Callable[[float, np.ndarray], None]:
+        """Without ``break_overloaded``: a function of (t [s], segment stretch ratios) that
+        warns, once a run, when a segment of known strength passes its breaking strain
+        (strength times area over E A), appending to ``warnings``: the unbreakable linear
+        thread is no longer the material. With it, a function that does nothing."""
         net = self.network
         breaking = net.strengths * net.areas / (net.stiffness * net.rest_lengths)
-        over = np.isfinite(breaking) & (ratio > 1.0 + breaking)
-        if over.any():
-            k = int(np.flatnonzero(over)[0])
-            text = (
-                f"segment {k} passed its breaking strain {breaking[k]:.3g} at t = {t:.6g} s "
-                f"(strain {ratio[k] - 1.0:.3g}) with break_overloaded=False: beyond it the "
-                "linear thread is not the material"
-            )
-            _warnings.warn(text, AccuracyWarning, stacklevel=2)
-            self._strain_warning.append(text)
-            self._strain_warning = None
+        known = np.isfinite(breaking)
+        noted: list[bool] = []
+
+        def note(t: float, ratio: np.ndarray) -> None:
+            if self.break_overloaded or noted or not known.any():
+                return
+            over = known & (ratio > 1.0 + breaking)
+            if over.any():
+                k = int(np.flatnonzero(over)[0])
+                text = (
+                    f"segment {k} passed its breaking strain {breaking[k]:.3g} at t = {t:.6g} "
+                    f"s (strain {ratio[k] - 1.0:.3g}) with break_overloaded=False: beyond it "
+                    "the linear thread is not the material"
+                )
+                _warnings.warn(text, AccuracyWarning, stacklevel=2)
+                warnings.append(text)
+                noted.append(True)
+
+        return note
 
     def _breaker(self, built: Any) -> Breaker | None:
         """Segments whose tension passed their breaking force (material strength times

@@ -41,8 +41,7 @@ Breaker = Callable[[float, np.ndarray, np.ndarray, dict, dict], "list[int]"]
 CHECK_WALL_S = 0.25  # wall time between the state checks inside an output interval [s]
 # steps between RK44's state checks: a step past its stability grows the state 3.8 times
 # at omega h = 3.5, from round-off to metres in about 28 steps; masses that move (drives,
-# robots) change the stability over many steps (a check every 16 made the robot frame test
-# 7 -> 22 s)
+# robots) change the stability only over many steps, so a check every 256 serves them
 CHECK_STEPS = 16
 CHECK_STEPS_MOVING_MASS = 256
 STALL_WALL_S = 60.0  # wall-time window of the implicit solver's step-cut guard [s]
@@ -79,7 +78,7 @@ class RunState:
         A sample that passes becomes the last good state."""
         self.last_check = _time.perf_counter()
         if not sample.finite:
-            last = (self.last_good or self.recorder.samples[-1]).time
+            last = self.last_good.time if self.last_good else self.recorder.last_time
             self.end(
                 f"diverged between t = {last:.6g} s and {sample.time:.6g} s: non-finite state",
                 diverged=True,
