@@ -15,17 +15,17 @@ from typing import Any
 import numpy as np
 
 import webmbs as wm
-from webmbs.modelscript import resolve_parameters
-from webmbs.plotting import compare_plot
-from webmbs.scripting import script_args
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.units import deg, km
+from webmbs.viz.plotting import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
     "altitude": (400 * km, "m", "altitude of the circular orbit"),
     "cable_length": (5 * km, "m", "whole cable, free plus stored on the drum"),
     "diameter": (1e-3, "m", "cable diameter"),
-    "material": ("dyneema", "-", "cable material (webmbs.materials)"),
+    "material": ("dyneema", "-", "cable material (webmbs.catalogue.materials)"),
     "n_segments": (4, "-", "cable segments"),
     "damping_ratio": (0.2, "-", "axial damping ratio of the cable"),
     "mother_mass": (200.0, "kg", "mother mass (end A, carries the drum)"),

@@ -17,10 +17,10 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.modelscript import resolve_parameters
-from webmbs.plotting import compare_plot
-from webmbs.scripting import script_args
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.units import deg, km
+from webmbs.viz.plotting import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {

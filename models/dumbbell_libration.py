@@ -11,17 +11,17 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.modelscript import resolve_parameters
-from webmbs.plotting import compare_plot
-from webmbs.scripting import script_args
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.units import deg, km
+from webmbs.viz.plotting import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
     "altitude": (400 * km, "m", "altitude of the circular orbit"),
     "length": (5 * km, "m", "tether length"),
     "diameter": (1.5e-3, "m", "tether diameter"),
-    "material": ("kevlar", "-", "tether material (webmbs.materials)"),
+    "material": ("kevlar", "-", "tether material (webmbs.catalogue.materials)"),
     "n_segments": (1, "-", "tether segments"),
     "mass_a": (800.0, "kg", "station mass (end A)"),
     "mass_b": (200.0, "kg", "capsule mass (end B)"),

@@ -14,17 +14,17 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.modelscript import resolve_parameters
-from webmbs.plotting import compare_plot
-from webmbs.scripting import script_args
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.units import km
+from webmbs.viz.plotting import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
     "altitude": (500 * km, "m", "altitude of the circular orbit"),
     "length": (20 * km, "m", "tether length"),
     "diameter": (1e-3, "m", "tether diameter"),
-    "material": ("dyneema", "-", "tether material (webmbs.materials)"),
+    "material": ("dyneema", "-", "tether material (webmbs.catalogue.materials)"),
     "n_segments": (40, "-", "tether segments"),
     "damping_ratio": (0.2, "-", "axial damping ratio of the tether"),
     "end_mass": (100.0, "kg", "mass at each end"),

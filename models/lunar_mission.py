@@ -11,16 +11,16 @@ in Exudyn (release at the top of the swing) and reports the payload's orbit.
 import numpy as np
 
 import webmbs as wm
-from webmbs.constants import EARTH_MOON_DISTANCE
-from webmbs.figures import write_figure_set
+from webmbs.catalogue.motors import motor
+from webmbs.cli.scripting import script_args
 from webmbs.model.bodies import RigidBody
 from webmbs.model.events import Release
 from webmbs.model.mmet import MMET
-from webmbs.motors import motor
-from webmbs.release import release_outcome
-from webmbs.scripting import script_args
-from webmbs.sizing import lunar_transfer_requirement, size_tether
+from webmbs.orbits.constants import EARTH_MOON_DISTANCE
+from webmbs.throw.release import release_outcome
+from webmbs.throw.sizing import lunar_transfer_requirement, size_tether
 from webmbs.units import day, deg, hour, km
+from webmbs.viz.figures import write_figure_set
 
 args = script_args(__doc__)
 

@@ -15,14 +15,14 @@ from collections.abc import Mapping
 from typing import Any
 
 import webmbs as wm
-from webmbs.eclipse import Eclipse
-from webmbs.figures import write_figure_set
+from webmbs.catalogue.motors import motor
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.model.bodies import RigidBody
 from webmbs.model.mmet import MMET, MotorDrive
-from webmbs.modelscript import resolve_parameters
-from webmbs.motors import motor
-from webmbs.scripting import script_args
+from webmbs.orbits.eclipse import Eclipse
 from webmbs.units import deg, km
+from webmbs.viz.figures import write_figure_set
 
 # name: (default, unit, description), SI
 PARAMETERS = {
@@ -34,11 +34,11 @@ PARAMETERS = {
     "hub_radius": (3.0, "m", "facility radius, where the tethers are tied"),
     "tether_length": (1 * km, "m", "length of each tether"),
     "tether_diameter": (1.5e-3, "m", "tether diameter"),
-    "material": ("kevlar", "-", "tether material (webmbs.materials)"),
+    "material": ("kevlar", "-", "tether material (webmbs.catalogue.materials)"),
     "n_segments": (2, "-", "segments per tether"),
     "damping_ratio": (0.2, "-", "axial damping ratio of the tethers"),
     "payload_mass": (100.0, "kg", "mass of each payload"),
-    "motor": ("re40", "-", "motor of solar_spin_up (webmbs.motors)"),
+    "motor": ("re40", "-", "motor of solar_spin_up (webmbs.catalogue.motors)"),
     "counter_inertia": (500.0, "kg m^2", "stator moment of inertia of solar_spin_up"),
     "orbits": (1.0, "-", "default run length in orbit periods"),
 }

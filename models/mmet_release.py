@@ -16,15 +16,15 @@ from typing import Any
 import numpy as np
 
 import webmbs as wm
-from webmbs.aiming import aim_release
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.model.bodies import RigidBody
 from webmbs.model.events import Release
 from webmbs.model.mmet import MMET
-from webmbs.modelscript import resolve_parameters
-from webmbs.plotting import compare_plot
-from webmbs.release import interpolated_tip_state, release_outcome
-from webmbs.scripting import script_args
+from webmbs.throw.aiming import aim_release
+from webmbs.throw.release import interpolated_tip_state, release_outcome
 from webmbs.units import deg, km
+from webmbs.viz.plotting import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
@@ -34,7 +34,7 @@ PARAMETERS = {
     "hub_radius": (5.0, "m", "facility radius, where the tethers are tied"),
     "tether_length": (2 * km, "m", "length of each tether"),
     "tether_diameter": (2e-3, "m", "tether diameter"),
-    "material": ("zylon", "-", "tether material (webmbs.materials)"),
+    "material": ("zylon", "-", "tether material (webmbs.catalogue.materials)"),
     "n_segments": (2, "-", "segments per tether"),
     "damping_ratio": (0.2, "-", "axial damping ratio of the tethers"),
     "ballast_mass": (100.0, "kg", "mass at tip A (ballast)"),

@@ -11,14 +11,14 @@ from collections.abc import Mapping
 from typing import Any
 
 import webmbs as wm
-from webmbs.eclipse import Eclipse
-from webmbs.figures import write_figure_set
+from webmbs.catalogue.motors import motor
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.model.bodies import RigidBody
 from webmbs.model.mmet import MMET, MotorDrive
-from webmbs.modelscript import resolve_parameters
-from webmbs.motors import motor
-from webmbs.scripting import script_args
+from webmbs.orbits.eclipse import Eclipse
 from webmbs.units import km
+from webmbs.viz.figures import write_figure_set
 
 # name: (default, unit, description), SI
 PARAMETERS = {
@@ -29,7 +29,7 @@ PARAMETERS = {
     "tether_diameter": (1.5e-3, "m", "tether diameter"),
     "n_segments": (2, "-", "segments per tether"),
     "payload_mass": (50.0, "kg", "mass of each payload"),
-    "motor": ("re40", "-", "motor (webmbs.motors)"),
+    "motor": ("re40", "-", "motor (webmbs.catalogue.motors)"),
     "counter_inertia": (2000.0, "kg m^2", "stator (counter-inertia) moment of inertia"),
     "spin_orbits": (5.0, "-", "initial spin rate in units of the orbit's mean motion"),
     "orbits": (1.0, "-", "default run length in orbit periods"),

@@ -18,10 +18,10 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.modelscript import resolve_parameters
-from webmbs.plotting import compare_plot
-from webmbs.scripting import script_args
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.units import deg, km
+from webmbs.viz.plotting import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
@@ -33,7 +33,7 @@ PARAMETERS = {
     "c": (-0.25, "-", "rate constant of the exponential profile, l' = c n l"),
     "min_length": (1.5 * km, "m", "the run stops below this free length"),
     "diameter": (0.5e-3, "m", "tether diameter"),
-    "material": ("dyneema", "-", "tether material (webmbs.materials)"),
+    "material": ("dyneema", "-", "tether material (webmbs.catalogue.materials)"),
     "n_segments": (5, "-", "tether segments"),
     "damping_ratio": (0.1, "-", "axial damping ratio of the tether"),
     "station_mass": (500.0, "kg", "station mass (end A)"),

@@ -3,18 +3,18 @@ inclination to release timing, spin rate, tether length, masses and orbit inclin
 as a table and plots, with a seeded Monte Carlo check of the linear propagation.
 
 The release model is the rigid spinning tether with its centre of mass on a Kepler orbit
-(webmbs.release.rigid_tip_state), checked against Exudyn in validation/release.py and by
+(webmbs.throw.release.rigid_tip_state), checked against Exudyn in validation/release.py and by
 models/mmet_release.py.
 
     python models/release_error_analysis.py [--quick] [--out DIR]
 """
 
 import webmbs as wm
-from webmbs.montecarlo import monte_carlo
-from webmbs.release import release_outcome, rigid_tip_state
-from webmbs.results import atomic_write
-from webmbs.scripting import script_args
-from webmbs.sensitivity import Parameter, sensitivities
+from webmbs.cli.scripting import script_args
+from webmbs.results.series import atomic_write
+from webmbs.throw.error_analysis import Parameter, sensitivities
+from webmbs.throw.montecarlo import monte_carlo
+from webmbs.throw.release import release_outcome, rigid_tip_state
 from webmbs.units import deg, km
 
 args = script_args(__doc__)

@@ -13,17 +13,17 @@ from typing import Any
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.modelscript import resolve_parameters
-from webmbs.plotting import compare_plot
-from webmbs.scripting import script_args
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.units import km
+from webmbs.viz.plotting import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
     "altitude": (400 * km, "m", "altitude of the circular orbit"),
     "length": (2 * km, "m", "tether length"),
     "diameter": (1e-3, "m", "tether diameter"),
-    "material": ("zylon", "-", "tether material (webmbs.materials)"),
+    "material": ("zylon", "-", "tether material (webmbs.catalogue.materials)"),
     "n_segments": (1, "-", "tether segments"),
     "tip_mass": (250.0, "kg", "mass at each tip"),
     "spin_orbits": (10.0, "-", "spin rate relative to the orbital frame, in mean motions"),

@@ -13,10 +13,10 @@ from collections.abc import Mapping
 from typing import Any
 
 import webmbs as wm
-from webmbs.modelscript import resolve_parameters
-from webmbs.plotting import compare_plot
-from webmbs.results import atomic_write
-from webmbs.scripting import script_args
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
+from webmbs.results.series import atomic_write
+from webmbs.viz.plotting import compare_plot
 from webmbs.web import to_trimesh
 from webmbs.web.reference import REFERENCE_PARAMETERS, square_web_system
 from webmbs.web.stability import web_stability

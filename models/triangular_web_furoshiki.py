@@ -23,13 +23,13 @@ from typing import Any
 import numpy as np
 
 import webmbs as wm
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.model.bodies import RigidBody
 from webmbs.model.robots import Robot, with_robots
-from webmbs.modelscript import resolve_parameters
-from webmbs.plotting import compare_plot
-from webmbs.results import atomic_write
-from webmbs.scripting import script_args
+from webmbs.results.series import atomic_write
 from webmbs.units import km
+from webmbs.viz.plotting import compare_plot
 from webmbs.web import WebSystem, graph_route, to_trimesh, triangular_web
 from webmbs.web.stability import web_stability
 
@@ -38,7 +38,7 @@ PARAMETERS = {
     "altitude": (350 * km, "m", "altitude of the circular orbit"),
     "side": (14.0, "m", "edge of the equilateral net"),
     "divisions": (6, "-", "divisions per edge"),
-    "material": ("dyneema", "-", "thread material (webmbs.materials)"),
+    "material": ("dyneema", "-", "thread material (webmbs.catalogue.materials)"),
     "thread_diameter": (0.5e-3, "m", "thread diameter"),
     "radials": (True, "-", "radial threads from the hub to the corners"),
     "spin_rate": (1.0, "rad/s", "spin rate relative to the orbital frame, about the normal"),

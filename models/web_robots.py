@@ -17,10 +17,10 @@ from collections.abc import Mapping
 from typing import Any
 
 import webmbs as wm
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.model.robots import Robot, with_robots
-from webmbs.modelscript import resolve_parameters
-from webmbs.plotting import compare_plot
-from webmbs.scripting import script_args
+from webmbs.viz.plotting import compare_plot
 from webmbs.web import graph_route
 from webmbs.web.reference import REFERENCE_PARAMETERS, square_web_system
 from webmbs.web.stability import web_stability

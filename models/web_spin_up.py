@@ -21,14 +21,14 @@ from typing import Any
 import numpy as np
 
 import webmbs as wm
-from webmbs.figures import write_standard_figures
+from webmbs.cli.modelscript import resolve_parameters
+from webmbs.cli.scripting import script_args
 from webmbs.model.bodies import RigidBody
 from webmbs.model.mmet import ConstantTorque, MotorDrive
-from webmbs.modelscript import resolve_parameters
-from webmbs.plotting import compare_plot
-from webmbs.results import atomic_write
-from webmbs.scripting import script_args
+from webmbs.results.series import atomic_write
 from webmbs.units import km
+from webmbs.viz.figures import write_standard_figures
+from webmbs.viz.plotting import compare_plot
 from webmbs.web import WebSystem, square_web, to_trimesh
 
 # name: (default, unit, description), SI
@@ -36,7 +36,7 @@ PARAMETERS = {
     "altitude": (500 * km, "m", "altitude of the circular orbit"),
     "side": (10.0, "m", "side of the square web"),
     "divisions": (6, "-", "cells along each side"),
-    "material": ("dyneema", "-", "thread material (webmbs.materials)"),
+    "material": ("dyneema", "-", "thread material (webmbs.catalogue.materials)"),
     "thread_diameter": (1e-3, "m", "thread diameter"),
     "corner_masses": (1.0, "kg", "mass of each corner satellite"),
     "hub_mass": (20.0, "kg", "mass of the hub disc"),

@@ -30,7 +30,7 @@ import time
 import numpy as np
 
 import webmbs as wm
-from webmbs.scripting import script_args
+from webmbs.cli.scripting import script_args
 from webmbs.units import km
 from webmbs.web import WebSystem, square_web
 from webmbs.web.study import stability_sweep

@@ -21,7 +21,7 @@ python models/web_stability_maps.py [--quick] [--out DIR]
 
 import time
 
-from webmbs.scripting import script_args
+from webmbs.cli.scripting import script_args
 from webmbs.studies import Parameter, latin_hypercube, run_study
 from webmbs.studies.cases import web_stability_case
 from webmbs.studies.maps import stability_maps

@@ -15,8 +15,8 @@ python models/web_stability_robot_mass.py [--quick] [--out DIR]
 
 import time
 
+from webmbs.cli.scripting import script_args
 from webmbs.model.robots import Robot, with_robots
-from webmbs.scripting import script_args
 from webmbs.web.reference import edge_route, reference_mesh, reference_web
 from webmbs.web.study import stability_sweep
 

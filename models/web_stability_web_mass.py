@@ -17,8 +17,8 @@ python models/web_stability_web_mass.py [--quick] [--out DIR]
 import dataclasses
 import time
 
+from webmbs.cli.scripting import script_args
 from webmbs.model.robots import Robot, with_robots
-from webmbs.scripting import script_args
 from webmbs.web.reference import edge_route, reference_mesh, reference_web
 from webmbs.web.study import stability_sweep
 

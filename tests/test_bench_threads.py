@@ -9,7 +9,7 @@ import math
 
 import pytest
 
-from webmbs import bench
+from webmbs.bench import runner as bench
 
 TINY_WEB = bench.BenchCase(
     "tiny_web_20_steps_rk44",

@@ -14,10 +14,10 @@ import trimesh
 from PIL import Image
 
 import webmbs as wm
-from webmbs.cli import main
-from webmbs.figures import model_family, write_standard_figures
-from webmbs.modelscript import ModelScript, parse_value, resolve_parameters
-from webmbs.results import Results, read_header
+from webmbs.cli.main import main
+from webmbs.cli.modelscript import ModelScript, parse_value, resolve_parameters
+from webmbs.results.series import Results, read_header
+from webmbs.viz.figures import model_family, write_standard_figures
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
 DUMBBELL = MODELS / "dumbbell_libration.py"

@@ -7,9 +7,9 @@ import math
 
 import pytest
 
-from webmbs import constants as c
-from webmbs.constants import EARTH, CentralBody
 from webmbs.errors import InputError
+from webmbs.orbits import constants as c
+from webmbs.orbits.constants import EARTH, CentralBody
 
 
 def test_earth_constants_match_their_sources() -> None:

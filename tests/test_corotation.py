@@ -1,4 +1,4 @@
-"""Co-rotating engine coordinates (webmbs.frames.CoRotatingFrame, issue 7): the transforms,
+"""Co-rotating engine coordinates (webmbs.orbits.frames.CoRotatingFrame, issue 7): the transforms,
 the input errors, and runs that must reproduce the orbital frame's."""
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ import pytest
 import webmbs as wm
 from webmbs import engine
 from webmbs.errors import InputError
-from webmbs.frames import CoRotatingFrame, OrbitalFrame
 from webmbs.model.robots import Robot, with_robots
+from webmbs.orbits.frames import CoRotatingFrame, OrbitalFrame
 from webmbs.web import graph_route
 from webmbs.web.reference import reference_web
 

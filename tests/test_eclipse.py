@@ -9,8 +9,9 @@ from datetime import date, datetime, timedelta, timezone
 import numpy as np
 import pytest
 
-from webmbs.constants import OBLIQUITY_J2000, R_EARTH
-from webmbs.eclipse import (
+from webmbs.errors import InputError
+from webmbs.orbits.constants import OBLIQUITY_J2000, R_EARTH
+from webmbs.orbits.eclipse import (
     ECLIPTIC_POLE_J2000,
     SUN_MEAN_RATE,
     Eclipse,
@@ -24,8 +25,7 @@ from webmbs.eclipse import (
     shadow_intervals,
     sun_direction,
 )
-from webmbs.errors import InputError
-from webmbs.orbit import Orbit
+from webmbs.orbits.orbit import Orbit
 from webmbs.units import deg, km
 
 # Dates of the 2024 equinox and solstice: US Naval Observatory, "Earth's Seasons and Apsides"
@@ -354,7 +354,7 @@ def test_elliptic_pass_centred_on_an_apse_matches_keplers_equation(shadow_at: st
     gives the pass duration 2 |M(nu_exit) - M(apse)| / n (1e-6 relative)."""
     from scipy.optimize import brentq
 
-    from webmbs.kepler import mean_from_true
+    from webmbs.orbits.kepler import mean_from_true
 
     orbit = Orbit.from_altitudes(300 * km, 3000 * km, inclination=30 * deg, arg_perigee=40 * deg)
     P_hat = orbit.perifocal_to_inertial()[:, 0]

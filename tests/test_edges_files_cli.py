@@ -21,10 +21,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import webmbs.results as results_module
-from webmbs.cli import describe_file, main
+import webmbs.results.series as results_module
+from webmbs.cli.main import describe_file, main
 from webmbs.errors import InputError
-from webmbs.results import (
+from webmbs.results.series import (
     STALE_AFTER_S,
     Results,
     atomic_write,
@@ -420,7 +420,7 @@ def test_a_full_disk_is_one_line_naming_the_file(tmp_path, monkeypatch, capsys):
 
 def test_model_scripts_make_their_out_folder_or_say_why(tmp_path, capsys):
     """``python models/NAME.py --out FILE``: one argparse-style line, exit 2."""
-    from webmbs.scripting import script_args
+    from webmbs.cli.scripting import script_args
 
     blocker = tmp_path / "f"
     blocker.write_text("x")
@@ -540,7 +540,7 @@ def test_a_signal_the_run_reported_otherwise_still_counts_as_interrupted(
     is saved as interrupted by it, and exits 130."""
     import signal
 
-    import webmbs.cli as cli
+    import webmbs.cli.main as cli
     from webmbs.simulation import Simulation
 
     real = Simulation.run
@@ -662,7 +662,7 @@ def test_a_save_killed_midway_leaves_a_temporary_the_next_save_removes(tmp_path)
     than STALE_AFTER_S, the next save into the folder removes it."""
     code = (
         "import os, signal, sys\n"
-        "from webmbs.results import atomic_write\n"
+        "from webmbs.results.series import atomic_write\n"
         "def killed(fh):\n"
         "    fh.write(b'half')\n"
         "    fh.flush()\n"

@@ -11,8 +11,8 @@ import pytest
 import webmbs as wm
 from webmbs import engine
 from webmbs.engine._exudyn import exu
-from webmbs.frames import OrbitalFrame
-from webmbs.outputs import segment_state
+from webmbs.orbits.frames import OrbitalFrame
+from webmbs.results.outputs import segment_state
 
 
 @dataclass(frozen=True)
@@ -205,7 +205,7 @@ def test_overloaded_segment_breaks_and_carries_no_load(orbit):
 
 
 def _small_web(n_robots: int = 0):
-    from webmbs.bench import _web
+    from webmbs.bench.runner import _web
 
     return _web(4, n_robots)
 
@@ -262,7 +262,7 @@ def test_a_run_whose_implicit_step_keeps_being_cut_stops_with_its_results(monkey
     it."""
     import dataclasses
 
-    from webmbs.bench import _web
+    from webmbs.bench.runner import _web
 
     integrate_module = __import__("webmbs.engine.checks", fromlist=["CUT_STEP_RATIO"])
     web = _web(6, 4)

@@ -12,6 +12,7 @@ import trimesh
 from PIL import Image
 
 import webmbs as wm
+from webmbs.cli.modelscript import ModelScript, resolve_parameters
 from webmbs.exports import (
     Topology,
     read_pvd,
@@ -21,8 +22,7 @@ from webmbs.exports import (
     write_snapshot,
 )
 from webmbs.exports.geometry import BOX_VERTICES, ICOSPHERE_VERTICES
-from webmbs.modelscript import ModelScript, resolve_parameters
-from webmbs.results import Results
+from webmbs.results.series import Results
 from webmbs.units import deg, km
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
@@ -143,8 +143,8 @@ def test_png_snapshot_and_gif_frame_count(chain, tmp_path):
 
 
 def test_compat_write_vtk_series_matches_the_new_writer(chain, tmp_path):
-    """``webmbs.export.write_vtk_series`` (the old signature) writes the same frames."""
-    from webmbs.export import write_vtk_series
+    """``webmbs.exports.legacy.write_vtk_series`` (the old signature) writes the same frames."""
+    from webmbs.exports.legacy import write_vtk_series
 
     topo = chain.metadata["topology"]
     old = write_vtk_series(chain, topo["segments"], topo["node_masses_kg"], tmp_path / "a", every=4)

@@ -1,5 +1,5 @@
-"""The compiled floor (webmbs.floor) integrates the same model as Exudyn: at the same RK4
-step its trajectory matches webmbs/Exudyn's RK44 run to round-off, slack threads included,
+"""The compiled floor (webmbs.bench.numba_floor) integrates the same model as Exudyn: at the
+same RK4 step its trajectory matches webmbs/Exudyn's RK44 run to round-off, slack threads included,
 and it refuses what it does not model."""
 
 from __future__ import annotations
@@ -13,10 +13,10 @@ pytest.importorskip("numba")
 
 import webmbs as wm
 from webmbs import engine
-from webmbs.bench import mmet_spinup, stiff_tether
+from webmbs.bench.numba_floor import FloorModel, floor_cost_per_step, floor_integrate, floor_run
+from webmbs.bench.runner import mmet_spinup, stiff_tether
 from webmbs.engine._exudyn import exu
 from webmbs.errors import InputError
-from webmbs.floor import FloorModel, floor_cost_per_step, floor_integrate, floor_run
 from webmbs.model.robots import Robot, with_robots
 from webmbs.web import graph_route
 from webmbs.web.reference import reference_web
@@ -216,7 +216,8 @@ def test_equal_accuracy_ratio_picks_an_as_accurate_floor_step():
     """The bench's ratio_vs_floor on the 20-node chain over 0.01 orbit: the floor step it
     keeps is one of the factors tried, is stable and is at least as accurate as webmbs's
     generalised-alpha against the quarter-step reference; the ratio is wall over wall."""
-    from webmbs import bench, bench_floor
+    from webmbs.bench import floor as bench_floor
+    from webmbs.bench import runner as bench
 
     sim = wm.Simulation(bench.chain20(), frame="orbital")
     out = bench_floor.equal_accuracy(sim, 0.01 * sim.orbit_period, wall_per_orbit=1.0)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from webmbs.frames import OrbitalFrame
+from webmbs.orbits.frames import OrbitalFrame
 
 
 def test_orbital_frame_round_trip(orbit):

@@ -7,9 +7,9 @@ import math
 
 import pytest
 
-from webmbs.constants import G0
+from webmbs.catalogue.materials import MATERIALS, Material, circular_area, material
 from webmbs.errors import InputError
-from webmbs.materials import MATERIALS, Material, circular_area, material
+from webmbs.orbits.constants import G0
 
 REQUIRED = ("Dyneema SK75", "Kevlar 49", "Zylon HM", "Steel wire 1960", "CNT yarn")
 

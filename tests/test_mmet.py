@@ -155,7 +155,7 @@ def test_release_before_spin_up_is_refused(orbit):
 def test_facility_at_one_end(orbit, tmp_path):
     """payload_a=None: one tether from the facility to a payload; mass, centre of mass and
     the motor's angular momentum balance hold as for two arms, and the figure set works."""
-    from webmbs.figures import write_figure_set
+    from webmbs.viz.figures import write_figure_set
 
     drive = MotorDrive(ConstantTorque(TAU), counter_inertia=STATOR, update_interval=0.0)
     m = MMET(**{**_mmet(orbit, drive).__dict__, "payload_a": None})

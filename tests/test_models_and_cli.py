@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from webmbs.cli import main
+from webmbs.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
 MODEL_SCRIPTS = sorted((ROOT / "models").glob("*.py"))

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from webmbs.catalogue.motors import MOTORS, RPM, Motor, SpinUpEnergy, motor
 from webmbs.errors import InputError
-from webmbs.motors import MOTORS, RPM, Motor, SpinUpEnergy, motor
 
 
 def _motor(**changes: float) -> Motor:

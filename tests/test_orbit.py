@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from webmbs.constants import EARTH, MU_EARTH, R_EARTH, CentralBody
 from webmbs.errors import InputError
-from webmbs.kepler import mean_from_true, solve_kepler, true_from_mean
-from webmbs.orbit import Orbit, OsculatingElements, elements_from_state
+from webmbs.orbits.constants import EARTH, MU_EARTH, R_EARTH, CentralBody
+from webmbs.orbits.kepler import mean_from_true, solve_kepler, true_from_mean
+from webmbs.orbits.orbit import Orbit, OsculatingElements, elements_from_state
 from webmbs.units import deg, km
 
 TWO_PI = 2.0 * math.pi

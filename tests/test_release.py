@@ -1,4 +1,4 @@
-"""Tests of payload release (webmbs.release): outcomes, rigid-tip kinematics, aiming, and the
+"""Tests of payload release (webmbs.throw.release): outcomes, rigid-tip kinematics, aiming, and the
 closed-form hanging and spinning release results."""
 
 from __future__ import annotations
@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
-from webmbs.aiming import AimResult, aim_release, aim_spin_rate
-from webmbs.constants import MU_EARTH, R_EARTH
 from webmbs.errors import InputError
-from webmbs.orbit import Orbit
-from webmbs.release import (
+from webmbs.orbits.constants import MU_EARTH, R_EARTH
+from webmbs.orbits.orbit import Orbit
+from webmbs.throw.aiming import AimResult, aim_release, aim_spin_rate
+from webmbs.throw.release import (
     ReleaseOutcome,
     hanging_release,
     hanging_release_apogee_rise,
@@ -21,7 +21,7 @@ from webmbs.release import (
     rigid_tip_state,
     spinning_tip_speed,
 )
-from webmbs.sizing import perigee_speed_for_apogee
+from webmbs.throw.sizing import perigee_speed_for_apogee
 from webmbs.units import deg, km
 
 LEO = Orbit.circular(400 * km)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import webmbs as wm
-from webmbs.results import Results, atomic_write
+from webmbs.results.series import Results, atomic_write
 
 
 def _results() -> Results:

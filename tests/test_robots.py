@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 import webmbs as wm
-from webmbs.constants import CentralBody
 from webmbs.errors import InputError
 from webmbs.model.robots import CrawlProfile, Robot, with_robots
+from webmbs.orbits.constants import CentralBody
 
 WEAK = CentralBody("weak", mu=wm.MU_EARTH * 1e-8, radius=1000.0)
 ORBIT = wm.Orbit(

@@ -1,5 +1,5 @@
-"""Tests of the error analysis (webmbs.sensitivity): finite-difference sensitivities against
-analytic derivatives, Monte Carlo against linear propagation, records and errors."""
+"""Tests of the error analysis (webmbs.throw.error_analysis): finite-difference sensitivities
+against analytic derivatives, Monte Carlo against linear propagation, records and errors."""
 
 from __future__ import annotations
 
@@ -8,12 +8,12 @@ import math
 import numpy as np
 import pytest
 
-from webmbs.constants import MU_EARTH
 from webmbs.errors import InputError, UnknownResultError
-from webmbs.montecarlo import MonteCarloResult, monte_carlo
-from webmbs.orbit import Orbit
-from webmbs.release import release_outcome, rigid_tip_state
-from webmbs.sensitivity import Parameter, SensitivityTable, sensitivities
+from webmbs.orbits.constants import MU_EARTH
+from webmbs.orbits.orbit import Orbit
+from webmbs.throw.error_analysis import Parameter, SensitivityTable, sensitivities
+from webmbs.throw.montecarlo import MonteCarloResult, monte_carlo
+from webmbs.throw.release import release_outcome, rigid_tip_state
 from webmbs.units import deg, km
 
 LEO = Orbit.circular(400 * km)

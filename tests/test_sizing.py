@@ -1,4 +1,4 @@
-"""Tests of MMET spacecraft sizing (webmbs.sizing): tether cross-section, loads, energy,
+"""Tests of MMET spacecraft sizing (webmbs.throw.sizing): tether cross-section, loads, energy,
 spin-up, and the lunar-transfer throw."""
 
 from __future__ import annotations
@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from webmbs.analytic.tension import massive_tension_profile
-from webmbs.constants import EARTH_MOON_DISTANCE, MU_EARTH, R_EARTH
+from webmbs.catalogue.materials import material
 from webmbs.errors import InputError
-from webmbs.materials import material
-from webmbs.orbit import Orbit
-from webmbs.release import release_outcome, rigid_tip_state
-from webmbs.sizing import (
+from webmbs.orbits.constants import EARTH_MOON_DISTANCE, MU_EARTH, R_EARTH
+from webmbs.orbits.orbit import Orbit
+from webmbs.throw.release import release_outcome, rigid_tip_state
+from webmbs.throw.sizing import (
     TetherSizing,
     lunar_transfer_requirement,
     perigee_speed_for_apogee,

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from webmbs.cli import main as webmbs_main
+from webmbs.cli.main import main as webmbs_main
 from webmbs.errors import InputError
 from webmbs.studies import (
     CaseRecord,

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import webmbs as wm
-from webmbs.elements import elements_from_state
+from webmbs.orbits.elements import elements_from_state
 from webmbs.units import deg, km
 
 SPIN = 0.01  # psi rate relative to the LVLH frame [rad/s]

@@ -20,7 +20,7 @@ import pytest
 import trimesh
 
 import webmbs as wm
-from webmbs.cli import main
+from webmbs.cli.main import main
 from webmbs.errors import AccuracyWarning
 from webmbs.exports import Topology, frame_points, read_pvd
 from webmbs.model.robots import Robot, with_robots

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import webmbs as wm
-from webmbs.constants import CentralBody
 from webmbs.model.robots import Robot, with_robots
+from webmbs.orbits.constants import CentralBody
 from webmbs.units import km
 from webmbs.web import centrifugal_equilibrium, square_web
 

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 import webmbs as wm
-from webmbs.constants import CentralBody
 from webmbs.model.bodies import RigidBody
 from webmbs.model.mmet import ConstantTorque, MotorDrive
 from webmbs.model.robots import Robot, with_robots
+from webmbs.orbits.constants import CentralBody
 from webmbs.units import km
 from webmbs.web import WebSystem, graph_route, square_web
 

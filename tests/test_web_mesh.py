@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 import trimesh
 
+from webmbs.catalogue.materials import material
 from webmbs.errors import InputError
-from webmbs.materials import material
 from webmbs.web import (
     WebMesh,
     graph_route,

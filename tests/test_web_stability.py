@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from webmbs.errors import InputError
-from webmbs.results import Results
+from webmbs.results.series import Results
 from webmbs.web.stability import web_stability
 
 OMEGA = 0.5  # [rad/s]

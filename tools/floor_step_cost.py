@@ -1,11 +1,12 @@
-"""Cost per RK44 step of webmbs/Exudyn against the compiled floor (webmbs.floor), same step.
+"""Cost per RK44 step of webmbs/Exudyn against the compiled floor (webmbs.bench.numba_floor),
+same step.
 
 python tools/floor_step_cost.py   (about 15 s; numba compiles on first use)
 """
 
 import webmbs as wm
 from webmbs import bench, engine
-from webmbs.floor import FloorModel, floor_cost_per_step
+from webmbs.bench.numba_floor import FloorModel, floor_cost_per_step
 
 N_STEPS = 2000
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 import webmbs as wm
-from webmbs.bench import dumbbell
+from webmbs.bench.runner import dumbbell
 from webmbs.units import deg, km
 
 

@@ -23,7 +23,7 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import bench, engine
-from webmbs.results import atomic_write
+from webmbs.results.series import atomic_write
 
 
 def per_spin(traj: engine.Trajectory, spin_period: float) -> list[dict[str, float]]:

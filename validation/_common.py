@@ -9,9 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 
 import webmbs as wm
-from webmbs.constants import CentralBody
-from webmbs.frames import lvlh_basis
 from webmbs.model.network import PointMassNetwork
+from webmbs.orbits.constants import CentralBody
+from webmbs.orbits.frames import lvlh_basis
 from webmbs.units import km
 
 ALTITUDE = 400 * km

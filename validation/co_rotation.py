@@ -1,11 +1,11 @@
-"""Co-rotating engine coordinates (webmbs.frames.CoRotatingFrame): a web's default implicit
+"""Co-rotating engine coordinates (webmbs.orbits.frames.CoRotatingFrame): a web's default implicit
 solver, integrating in axes that turn with the web, against tight explicit references.
 
 Sources:
 
 - the same lumped model (point masses, tension-only threads, exact gravity, the orbital
   frame's terms) integrated by the compiled floor's classic RK4 at a quarter of its
-  stability step (``webmbs.floor``; RK4's error falls as h^4, 256 times below its own at
+  stability step (``webmbs.bench.numba_floor``; RK4's error falls as h^4, 256 times below its own at
   the stability step): the taut reference web after a quarter spin;
 - the symbolic tension-only law under RK44 at the threads' step (the explicit reference of
   ``slack_threads``): the 10 x 10 web with four robots crawling from the hub, after half a
@@ -21,7 +21,7 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import engine
-from webmbs.floor import FloorModel, floor_integrate
+from webmbs.bench.numba_floor import FloorModel, floor_integrate
 from webmbs.model.robots import Robot, with_robots
 from webmbs.validate.case import CaseResult, Context
 from webmbs.web import graph_route

@@ -7,7 +7,7 @@ constant in the inertial frame; on a circular reference orbit, the Jacobi integr
 E - n H_z is constant in the frame rotating at n.
 
 Each drift is the least-squares slope times one orbit period
-(:func:`webmbs.analysis.drift_per_period`), divided by the tether's own scale: (3/2) n^2 I
+(:func:`webmbs.results.analysis.drift_per_period`), divided by the tether's own scale: (3/2) n^2 I
 for energy and Jacobi (the depth of the gravity-gradient well), I n for the angular
 momentum, I = m_r L^2 the dumbbell's inertia about its centre of mass. The orbit's own
 energy and angular momentum are 6e7 and 1.8e8 times these scales, so the inertial-frame
@@ -25,10 +25,10 @@ sys.path.insert(0, str(Path(__file__).parent))
 from _common import rigid_dumbbell, run_text
 
 import webmbs as wm
-from webmbs.analysis import drift_per_period
-from webmbs.plotting import compare_plot
+from webmbs.results.analysis import drift_per_period
 from webmbs.units import deg
 from webmbs.validate.case import CaseResult, Context
+from webmbs.viz.plotting import compare_plot
 
 BELETSKY = "Beletsky & Levin 1993, ch. 2 (analytic-references.md: conserved quantities)"
 EPS = float(np.finfo(float).eps)
@@ -168,8 +168,8 @@ def _drift_case(
         reference=0.0,
         rel_error=abs(drift),
         tolerance=tolerance,
-        source=BELETSKY + f"; {series} from webmbs.outputs (kinetic + point-mass gravity + "
-        "elastic), slope by webmbs.analysis.drift_per_period",
+        source=BELETSKY + f"; {series} from webmbs.results.outputs (kinetic + point-mass gravity + "
+        "elastic), slope by webmbs.results.analysis.drift_per_period",
         tolerance_reason=reason,
         detail=f"{run_text(res)}; {detail}; scale {scale_text} = {scale:.4g}; max excursion "
         f"{excursion:.2e} of the scale; {res.metadata['steps']} steps",

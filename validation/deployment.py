@@ -33,9 +33,9 @@ from _common import ALTITUDE, run_text, torque_free_orbit
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.plotting import compare_plot
 from webmbs.units import deg, km
 from webmbs.validate.case import CaseResult, Context
+from webmbs.viz.plotting import compare_plot
 
 SOURCE = (
     "variable-length dumbbell Lagrangian, webmbs.analytic.integrate_deployment "

@@ -35,9 +35,9 @@ from _common import rigid_dumbbell, run_text
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.plotting import compare_plot
 from webmbs.units import deg, km
 from webmbs.validate.case import CaseResult, Context
+from webmbs.viz.plotting import compare_plot
 
 ECCENTRICITY = 0.1
 PSI0 = 10 * deg

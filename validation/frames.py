@@ -28,9 +28,9 @@ from _common import rigid_dumbbell, rigid_line_of, rk44_on_grid, run_text
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.plotting import compare_plot
 from webmbs.units import deg
 from webmbs.validate.case import CaseResult, Context
+from webmbs.viz.plotting import compare_plot
 
 PSI0 = 10 * deg
 ENGINE = "webmbs.engine: the inertial, orbital and hill formulations of the same network"
@@ -237,7 +237,8 @@ def _tension_case(
         reference=0.0,
         rel_error=float(rel.max()),
         tolerance=1e-3,
-        source=ENGINE + "; tensions from webmbs.outputs, and each frame against the tip-tension "
+        source=ENGINE
+        + "; tensions from webmbs.results.outputs, and each frame against the tip-tension "
         "formula m (L/2) [(psidot + n)^2 + n^2 (3 cos^2 psi - 1)] (detail)",
         tolerance_reason="1e-3: RK44's tension error at the default h omega_axial = 0.5 in "
         "ECI is up to 1e-3 (tools/integrator_study.py); generalised-alpha's is 2e-5 "

@@ -18,9 +18,9 @@ from _common import run_text
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.plotting import compare_plot
 from webmbs.units import deg, km
 from webmbs.validate.case import CaseResult, Context
+from webmbs.viz.plotting import compare_plot
 
 INCLINATION = 51.6 * deg
 THETA0 = 30 * deg  # start away from the node line, where the 5-DOF coordinates are singular

@@ -19,10 +19,10 @@ from _common import rigid_dumbbell, rigid_line_of
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.analysis import mean_period
-from webmbs.plotting import compare_plot
+from webmbs.results.analysis import mean_period
 from webmbs.units import deg
 from webmbs.validate.case import CaseResult, Context
+from webmbs.viz.plotting import compare_plot
 
 BELETSKY = "Beletsky & Levin 1993, ch. 2 (analytic-references.md: rigid dumbbell)"
 

@@ -28,9 +28,9 @@ from _common import rigid_dumbbell, run_text
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.plotting import compare_plot
 from webmbs.units import deg
 from webmbs.validate.case import CaseResult, Context
+from webmbs.viz.plotting import compare_plot
 
 PSI0, ALPHA0 = 20 * deg, 15 * deg
 SOURCE = (

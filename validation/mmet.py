@@ -2,7 +2,7 @@
 
 Sources: angular momentum balance dH/dt = tau (analytic-references.md, conserved
 quantities); the cylindrical shadow (analytic-references.md, Eclipse) and
-webmbs.eclipse.shadow_intervals; the spinning massive tether
+webmbs.orbits.eclipse.shadow_intervals; the spinning massive tether
 T(s) = Omega^2 [m L + rho A (L^2 - s^2)/2] (analytic-references.md, Tension).
 """
 
@@ -18,12 +18,12 @@ from _common import run_text
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.eclipse import Eclipse, shadow_intervals
 from webmbs.model.bodies import RigidBody
 from webmbs.model.mmet import MMET, ConstantTorque, MotorDrive
-from webmbs.plotting import compare_plot
+from webmbs.orbits.eclipse import Eclipse, shadow_intervals
 from webmbs.units import km
 from webmbs.validate.case import CaseResult, Context
+from webmbs.viz.plotting import compare_plot
 
 TAU = 20.0  # motor torque [N m]
 STATOR = 1e3  # counter-inertia [kg m^2]
@@ -126,7 +126,7 @@ def _eclipse(ctx: Context) -> CaseResult:
         reference=float(expected),
         unit="s",
         tolerance=1e-4,
-        source="cylindrical shadow, webmbs.eclipse.shadow_intervals on the Kepler orbit of "
+        source="cylindrical shadow, webmbs.orbits.eclipse.shadow_intervals on the Kepler orbit of "
         "the centre of mass (entry/exit by root finding)",
         tolerance_reason="1e-4: the drive sets its torque every 0.1 s (its control period) "
         "and holds it, so a switch costs at most one period or one "

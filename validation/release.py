@@ -3,7 +3,7 @@ release state, and a hanging tether throws it about 7 L above the centre of mass
 
 Sources: two-body (Kepler) motion of the released payload; the hanging-release result of
 analytic-references.md ("apogee about 7 L above", measured from the centre of mass's orbit
-radius: 6 L above the release point), exact form in webmbs.release.hanging_release.
+radius: 6 L above the release point), exact form in webmbs.throw.release.hanging_release.
 """
 
 from __future__ import annotations
@@ -18,10 +18,10 @@ from _common import run_text
 
 import webmbs as wm
 from webmbs.model.events import Release
-from webmbs.plotting import compare_plot
-from webmbs.release import hanging_release
+from webmbs.throw.release import hanging_release
 from webmbs.units import km
 from webmbs.validate.case import CaseResult, Context
+from webmbs.viz.plotting import compare_plot
 
 ARM = 10 * km  # length of the hanging tether [m]
 
@@ -95,7 +95,7 @@ def run(ctx: Context) -> list[CaseResult]:
             reference=theory.rise / arm,
             tolerance=2e-3,
             source="rigid hanging tether on a circular orbit, tip speed n (R + L): rise "
-            "7 L + 30 L^2/R + ... (webmbs.release.hanging_release, exact vis-viva)",
+            "7 L + 30 L^2/R + ... (webmbs.throw.release.hanging_release, exact vis-viva)",
             tolerance_reason="2e-3: the simulated tether hangs from a CoM that is not exactly "
             "on a Kepler circle (the exact-gravity orbit rate of an extended body differs by "
             "O((L/R)^2)) and librates slightly under the same effect; the rise is 7 L, so 2e-3 "

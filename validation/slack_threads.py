@@ -19,8 +19,8 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import engine
-from webmbs.frames import OrbitalFrame
 from webmbs.model.robots import Robot, with_robots
+from webmbs.orbits.frames import OrbitalFrame
 from webmbs.validate.case import CaseResult, Context
 from webmbs.web import graph_route
 from webmbs.web.reference import reference_web

@@ -41,10 +41,10 @@ from _common import AxialModeStart, rigid_dumbbell, run_text
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.analysis import convergence_order, mean_period
-from webmbs.plotting import compare_plot
+from webmbs.results.analysis import convergence_order, mean_period
 from webmbs.units import deg, km
 from webmbs.validate.case import CaseResult, Context
+from webmbs.viz.plotting import compare_plot
 
 BELETSKY = "Beletsky & Levin 1993, ch. 2; Cosmo & Lorenzini 1997, ch. 1 (analytic-references.md)"
 
@@ -241,7 +241,7 @@ def _massive_profile(ctx: Context, orbits: float) -> list[CaseResult]:
         reference=2.0,
         tolerance=0.02,
         source="lumped-mass discretisation: every segment errs by 3 n^2 lambda Delta^2 / 8 "
-        "(module docstring derivation), order 2; webmbs.analysis.convergence_order "
+        "(module docstring derivation), order 2; webmbs.results.analysis.convergence_order "
         "(least-squares slope of log error vs log Delta)",
         tolerance_reason="2 %: the absolute error is exactly 3 n^2 lambda Delta^2 / 8 at every "
         "segment, so the slope of the max absolute error is 2 up to the averaged tension "

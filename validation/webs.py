@@ -37,10 +37,10 @@ sys.path.insert(0, str(Path(__file__).parent))
 from _common import run_text, torque_free_orbit
 
 import webmbs as wm
-from webmbs.materials import Material
+from webmbs.catalogue.materials import Material
 from webmbs.model.robots import Robot, RobotPath, with_robots
-from webmbs.plotting import compare_plot
 from webmbs.validate.case import CaseResult, Context
+from webmbs.viz.plotting import compare_plot
 from webmbs.web import (
     WebSystem,
     centrifugal_equilibrium,

@@ -19,8 +19,8 @@ references in :mod:`webmbs.analytic`::
 SI units throughout; :mod:`webmbs.units` holds scale constants for readable scripts.
 """
 
-from webmbs.constants import EARTH, J2_EARTH, MU_EARTH, R_EARTH, CentralBody
-from webmbs.eclipse import Eclipse
+from webmbs.catalogue.materials import MATERIALS, Material, material
+from webmbs.catalogue.motors import MOTORS, Motor, motor
 from webmbs.errors import (
     AccuracyWarning,
     DivergenceError,
@@ -30,7 +30,6 @@ from webmbs.errors import (
     WebmbsError,
     WebmbsWarning,
 )
-from webmbs.materials import MATERIALS, Material, material
 from webmbs.model.attitude import Attitude
 from webmbs.model.bodies import PointMass, RigidBody
 from webmbs.model.deployment import Reel, ReelDrum, TensionCommand, ViscousBrake
@@ -40,9 +39,10 @@ from webmbs.model.network import PointMassNetwork
 from webmbs.model.profiles import ConstantRate, ExponentialLength, LengthFunction, QuinticLength
 from webmbs.model.system import TetherSystem
 from webmbs.model.tether import Tether
-from webmbs.motors import MOTORS, Motor, motor
-from webmbs.orbit import Orbit, OsculatingElements, elements_from_state
-from webmbs.results import Results, Series
+from webmbs.orbits.constants import EARTH, J2_EARTH, MU_EARTH, R_EARTH, CentralBody
+from webmbs.orbits.eclipse import Eclipse
+from webmbs.orbits.orbit import Orbit, OsculatingElements, elements_from_state
+from webmbs.results.series import Results, Series
 from webmbs.simulation import Simulation
 from webmbs.solver import SolverSettings, default_solver
 

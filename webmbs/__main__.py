@@ -2,6 +2,6 @@
 
 import sys
 
-from webmbs.cli import main
+from webmbs.cli.main import main
 
 sys.exit(main())

@@ -217,7 +217,7 @@ def drift(
 ) -> Drift | None:
     """The drift of ``values`` [J] sampled at ``time`` [s] per orbit ``period`` [s], or
     None when it cannot be measured (fewer than three samples, no scale)."""
-    from webmbs.analysis import drift_per_period
+    from webmbs.results.analysis import drift_per_period
 
     if len(time) < 3 or not scale > 0.0 or not np.all(np.isfinite(values)):
         return None

@@ -38,7 +38,7 @@ class SimulationError(WebmbsError, RuntimeError):
     """A simulation stopped early.
 
     ``partial`` holds the results computed up to the failure (a
-    :class:`webmbs.results.Results`, or ``None`` when nothing was computed).
+    :class:`webmbs.results.series.Results`, or ``None`` when nothing was computed).
     """
 
     def __init__(self, message: str, partial: Any = None) -> None:

@@ -32,10 +32,16 @@ from webmbs.engine.callbacks import CallbackError
 from webmbs.engine.checks import CHECK_STEPS, CHECK_STEPS_MOVING_MASS, Breaker, Monitor
 from webmbs.errors import AccuracyWarning, DivergenceError, InputError, SimulationError
 from webmbs.exports.topology import network_topology
-from webmbs.frames import FRAME_NAMES, CoRotatingFrame, InertialFrame, OrbitalFrame, lvlh_basis
 from webmbs.model.network import PointMassNetwork
-from webmbs.orbit import Orbit
-from webmbs.outputs import (
+from webmbs.orbits.frames import (
+    FRAME_NAMES,
+    CoRotatingFrame,
+    InertialFrame,
+    OrbitalFrame,
+    lvlh_basis,
+)
+from webmbs.orbits.orbit import Orbit
+from webmbs.results.outputs import (
     SegmentLaw,
     anchor_states,
     build_outputs,
@@ -43,7 +49,7 @@ from webmbs.outputs import (
     describe_network,
     segment_state,
 )
-from webmbs.results import Results, jsonable, software_versions
+from webmbs.results.series import Results, jsonable, software_versions
 from webmbs.solver import NEAR_CIRCULAR, SolverSettings, default_solver
 
 

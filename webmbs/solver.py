@@ -78,7 +78,7 @@ class SolverSettings:
             :meth:`webmbs.web.WebSystem.solver` sets it.
         co_rotation_rate: if given, Exudyn integrates in coordinates turning at this
             inertial rate [rad/s] about ``co_rotation_axis``
-            (:class:`webmbs.frames.CoRotatingFrame`; orbital frame, point masses and robots
+            (:class:`webmbs.orbits.frames.CoRotatingFrame`; orbital frame, point masses and robots
             only). A web spinning at that rate is at rest in them, so generalised-alpha can
             keep its Jacobian across steps. Results are still in the simulation's frame.
         co_rotation_axis: the axis of ``co_rotation_rate``, in the simulation frame's axes

@@ -44,7 +44,7 @@ CRAFTED = {
 }
 OPS = {
     "load": "wm.Results.load(path)",
-    "header": "from webmbs.results import read_header\nread_header(path)",
+    "header": "from webmbs.results.series import read_header\nread_header(path)",
     "info": "cli('info', path)",
     "export": "cli('export', path, '--format', 'ply', '--out', TMP / 'o.ply')",
 }

@@ -161,7 +161,7 @@ def partial_of(exc: Any) -> Any:
 
 # Files -------------------------------------------------------------------------------------
 def base_header() -> dict[str, Any]:
-    from webmbs.results import read_header
+    from webmbs.results.series import read_header
 
     return read_header(FIX / "base.npz")
 

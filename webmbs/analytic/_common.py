@@ -12,9 +12,9 @@ from typing import Any
 
 import numpy as np
 
-from webmbs.constants import MU_EARTH  # noqa: F401  (re-exported default of the references)
 from webmbs.errors import InputError, SimulationError
-from webmbs.results import Results
+from webmbs.orbits.constants import MU_EARTH  # noqa: F401  (re-exported default of the references)
+from webmbs.results.series import Results
 from webmbs.validators import real_array, unit_suffix
 from webmbs.validators import short_repr as _short
 

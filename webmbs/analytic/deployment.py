@@ -47,7 +47,7 @@ from webmbs.model.profiles import (  # noqa: F401  (re-exported: the reference's
     QuinticLength,
     _plain,
 )
-from webmbs.results import Results
+from webmbs.results.series import Results
 
 
 # Closed forms -------------------------------------------------------------------------------

@@ -23,10 +23,10 @@ from scipy.integrate import solve_ivp
 from webmbs import validators
 from webmbs.analytic._common import real_array, results_or_raise, time_grid
 from webmbs.errors import InputError
-from webmbs.kepler import eccentric_from_true as eccentric_from_true_anomaly
-from webmbs.kepler import solve_kepler
-from webmbs.kepler import true_from_eccentric as true_from_eccentric_anomaly
-from webmbs.results import Results
+from webmbs.orbits.kepler import eccentric_from_true as eccentric_from_true_anomaly
+from webmbs.orbits.kepler import solve_kepler
+from webmbs.orbits.kepler import true_from_eccentric as true_from_eccentric_anomaly
+from webmbs.results.series import Results
 
 __all__ = [
     "eccentric_from_true_anomaly",

@@ -78,7 +78,7 @@ from webmbs.analytic.inclined_window import (
 from webmbs.analytic.libration import SingularityError
 from webmbs.analytic.planar import RigidLineBody
 from webmbs.errors import InputError, SimulationError
-from webmbs.results import Results
+from webmbs.results.series import Results
 
 
 # Driver ----------------------------------------------------------------------------------------
@@ -105,7 +105,7 @@ def integrate_inclined(
     node-line crossings with ``|sin theta| < node_window`` are integrated in regular
     variables (module docstring); 0 integrates the 5-DOF equations throughout.
 
-    Returns :class:`~webmbs.results.Results` with the ten state series, ``energy`` [J],
+    Returns :class:`~webmbs.results.series.Results` with the ten state series, ``energy`` [J],
     ``angular_momentum`` [kg m^2/s] and ``com_position`` [m] (ECI, axes ``("time",
     "xyz")``), ``u`` (ECI tether direction), ``orbit_inclination`` and ``orbit_raan`` [rad]
     (osculating, of the CoM) and, with a torque, ``work`` [J] and ``torque_impulse`` [N m s]

@@ -50,7 +50,7 @@ from scipy.special import ellipk
 from webmbs import validators
 from webmbs.analytic._common import callable_or_none, real_array, results_or_raise, time_grid
 from webmbs.errors import InputError, SimulationError
-from webmbs.results import Results
+from webmbs.results.series import Results
 
 SEQUENCES = ("ZY", "YZ")
 
@@ -58,7 +58,7 @@ SEQUENCES = ("ZY", "YZ")
 class SingularityError(SimulationError):
     """The angle sequence reached (a margin before) its singular attitude.
 
-    ``partial`` holds the :class:`~webmbs.results.Results` up to the stop. For the YZ
+    ``partial`` holds the :class:`~webmbs.results.series.Results` up to the stop. For the YZ
     sequence this happens as ``|psi| -> 90°``, for ZY as ``|alpha| -> 90°``; integrate in
     the other sequence (convert with :func:`convert_angles`) to pass through.
     """

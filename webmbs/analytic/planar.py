@@ -55,7 +55,7 @@ from webmbs.analytic._common import (
     time_grid,
 )
 from webmbs.errors import InputError
-from webmbs.results import Results
+from webmbs.results.series import Results
 
 Torque = Callable[[float, np.ndarray], Any]
 """``tau(t, state) -> torque [N m]`` on the absolute tether angle; ``state`` as in
@@ -297,7 +297,7 @@ def integrate_planar(
     Integrated with scipy's DOP853 at ``rtol``; ``atol`` defaults to ``rtol`` times the
     state scales ``(R0, 1, 1, n R0, n, n)`` with ``n = sqrt(mu/R0^3)``.
 
-    Returns :class:`~webmbs.results.Results` with the six state series, ``energy`` [J]
+    Returns :class:`~webmbs.results.series.Results` with the six state series, ``energy`` [J]
     and ``angular_momentum`` [kg m^2/s]. Raises :class:`~webmbs.errors.SimulationError`
     (with the partial results) if the integrator fails.
     """

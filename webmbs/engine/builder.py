@@ -40,8 +40,8 @@ from webmbs.engine.frame_terms import (
 )
 from webmbs.engine.slack import ActiveSetThreads
 from webmbs.errors import InputError
-from webmbs.frames import CoRotatingFrame, InertialFrame, OrbitalFrame
 from webmbs.model.network import PointMassNetwork
+from webmbs.orbits.frames import CoRotatingFrame, InertialFrame, OrbitalFrame
 
 
 @dataclass

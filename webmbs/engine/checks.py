@@ -15,8 +15,8 @@ import numpy as np
 from webmbs.engine.builder import BuiltSystem
 from webmbs.engine.callbacks import CallbackError
 from webmbs.engine.recorder import Recorder, Sample, read_sample
-from webmbs.frames import CoRotatingFrame
 from webmbs.model.network import BREAK_PREFIX
+from webmbs.orbits.frames import CoRotatingFrame
 from webmbs.solver import SolverSettings
 
 CUT_STEP_RATIO = 64  # a step below h / 64 counts towards SolverSettings.max_cut_steps

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from webmbs.engine._exudyn import exu, items
-from webmbs.frames import CoRotatingFrame, OrbitalFrame
+from webmbs.orbits.frames import CoRotatingFrame, OrbitalFrame
 
 
 def sparse_matrix(triplets: list[list[float]], size: int) -> Any:
@@ -97,7 +97,7 @@ FAR_SOURCE_DISTANCE = 1e14  # [m]: see co_rotating_far_source
 def co_rotating_far_source(frame: CoRotatingFrame, earth: np.ndarray) -> tuple[list[float], float]:
     """Position [m] and gravitational parameter [m^3/s^2] of a point source that acts as the
     uniform field ``-a_O = -mu E / R0^3`` (the origin's free fall) when the Earth's centre
-    is at ``earth`` = E [m] (:meth:`~webmbs.frames.CoRotatingFrame.earth_position`).
+    is at ``earth`` = E [m] (:meth:`~webmbs.orbits.frames.CoRotatingFrame.earth_position`).
 
     The field is uniform, but Exudyn has no load that is uniform over many point masses and
     can move with time at the cost of one call per step; a source ``D`` = 1e14 m away on the

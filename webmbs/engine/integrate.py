@@ -40,7 +40,7 @@ from webmbs.solver import SolverSettings
 @dataclass(frozen=True)
 class Trajectory:
     """Sampled states in the frame's coordinates (co-rotating engine coordinates are
-    converted to their base frame's, :class:`webmbs.frames.CoRotatingFrame`).
+    converted to their base frame's, :class:`webmbs.orbits.frames.CoRotatingFrame`).
 
     Attributes:
         time: sample times [s], shape (nt,).

@@ -12,7 +12,7 @@ from webmbs.engine import drives as drive_engine
 from webmbs.engine._exudyn import exu
 from webmbs.engine.builder import BuiltSystem
 from webmbs.engine.callbacks import call_real, motor_name
-from webmbs.frames import CoRotatingFrame
+from webmbs.orbits.frames import CoRotatingFrame
 
 _OUT = exu.OutputVariableType
 BODY_KEYS = ("position", "velocity", "rotation", "angular_velocity")

@@ -74,9 +74,9 @@ from typing import Any
 import numpy as np
 
 from webmbs.engine._exudyn import exu, items
-from webmbs.frames import CoRotatingFrame, OrbitalFrame
 from webmbs.model.network import PointMassNetwork
 from webmbs.model.robots import RobotPath
+from webmbs.orbits.frames import CoRotatingFrame, OrbitalFrame
 
 _I3 = np.eye(3)
 _C = np.array([-1.0, 1.0])

@@ -1,4 +1,4 @@
-"""Exports for visual inspection, each reading a run's :class:`~webmbs.results.Results`
+"""Exports for visual inspection, each reading a run's :class:`~webmbs.results.series.Results`
 (and the network topology stored in its metadata), each written atomically:
 
 - :func:`write_pvd` (:mod:`.vtk`): a ParaView time series, ``.pvd`` + one ``.vtu`` per

@@ -17,8 +17,8 @@ from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.exports.snapshot import cube_limits, draw_frame, tension_norm
 from webmbs.exports.topology import Topology, frame_indices, frame_points
-from webmbs.plotting import plt
-from webmbs.results import Results, atomic_path, make_folder
+from webmbs.results.series import Results, atomic_path, make_folder
+from webmbs.viz.plotting import plt
 
 
 def animation_frames(n_samples: int, max_frames: int = 60) -> list[int]:

@@ -17,8 +17,8 @@ from matplotlib.colors import Normalize
 from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
 from webmbs.exports.topology import FramePoints, Topology, frame_indices, frame_points
-from webmbs.plotting import plt, save_figure
-from webmbs.results import Results
+from webmbs.results.series import Results
+from webmbs.viz.plotting import plt, save_figure
 
 
 def cube_limits(points: np.ndarray) -> tuple[np.ndarray, float]:

@@ -25,8 +25,8 @@ import numpy as np
 
 from webmbs import validators as v
 from webmbs.errors import InputError
-from webmbs.frames import lvlh_basis
-from webmbs.results import Results
+from webmbs.orbits.frames import lvlh_basis
+from webmbs.results.series import Results
 
 COORDINATES = ("relative", "inertial")
 

@@ -143,7 +143,7 @@ class LineStart:
     @classmethod
     def of(cls, orbit, attitude: Attitude) -> LineStart:
         """The line of ``attitude`` on ``orbit``'s state at t = 0."""
-        from webmbs.frames import lvlh_basis
+        from webmbs.orbits.frames import lvlh_basis
 
         r_c, v_c = orbit.state()
         radius = float(np.linalg.norm(r_c))

@@ -19,8 +19,8 @@ import numpy as np
 
 from webmbs import validators as v
 from webmbs.errors import InputError
-from webmbs.frames import lvlh_basis
 from webmbs.model.attitude import angles_from_direction
+from webmbs.orbits.frames import lvlh_basis
 
 
 @dataclass(frozen=True)

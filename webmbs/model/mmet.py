@@ -3,7 +3,7 @@
 A rigid facility (the rotor, its z axis the spin axis) carries two tethers, one from each
 rim attachment, with a payload at each tip; a motor between the rotor and a counter-inertia
 (the stator or an outrigger, one rotational degree of freedom about the same axis) spins it
-up. The motor's torque follows a torque law (a :class:`webmbs.motors.Motor`'s torque-speed
+up. The motor's torque follows a torque law (a :class:`webmbs.catalogue.motors.Motor`'s torque-speed
 line, or a constant torque), is switched on between ``on_time`` and ``off_time`` and, with an
 eclipse model, off while the facility is in Earth's shadow (a solar-powered motor).
 
@@ -44,7 +44,7 @@ from webmbs.model.network import (
     segment_damping,
 )
 from webmbs.model.tether import Tether
-from webmbs.orbit import Orbit
+from webmbs.orbits.orbit import Orbit
 
 
 class TorqueSource(Protocol):
@@ -54,7 +54,7 @@ class TorqueSource(Protocol):
 
 
 class ShadowModel(Protocol):
-    """Anything with ``shadow(t, r) -> bool`` (a webmbs.eclipse.Eclipse)."""
+    """Anything with ``shadow(t, r) -> bool`` (a webmbs.orbits.eclipse.Eclipse)."""
 
     def shadow(self, t: Any, r: Any) -> Any: ...
 

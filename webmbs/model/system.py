@@ -32,7 +32,7 @@ from webmbs.model.network import (
     segment_damping,
 )
 from webmbs.model.tether import Tether
-from webmbs.orbit import Orbit
+from webmbs.orbits.orbit import Orbit
 
 
 @dataclass(frozen=True)

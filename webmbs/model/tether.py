@@ -17,8 +17,8 @@ import math
 from dataclasses import dataclass, replace
 
 from webmbs import validators as v
+from webmbs.catalogue.materials import Material, circular_area
 from webmbs.errors import InputError
-from webmbs.materials import Material, circular_area
 
 
 @dataclass(frozen=True)
@@ -95,7 +95,7 @@ class Tether:
         if not isinstance(material, Material):
             raise InputError(
                 f"'material' must be a webmbs Material (got {type(material).__name__} "
-                f"{material!r}); look one up with webmbs.materials.material(name)"
+                f"{material!r}); look one up with webmbs.catalogue.materials.material(name)"
             )
         if (diameter is None) == (area is None):
             raise InputError(

@@ -7,7 +7,8 @@
   :func:`webmbs.web.stability.web_stability`. Reduced to scalars: the verdict, the largest
   centre-of-mass offsets, slack fraction, peak tension and stress, ...
 - :func:`release_case`: an MMET payload thrown from the top of the swing of a rigid
-  spinning tether (:func:`webmbs.release.rigid_tip_state`, :func:`webmbs.release.release_outcome`),
+  spinning tether (:func:`webmbs.throw.release.rigid_tip_state`,
+  :func:`webmbs.throw.release.release_outcome`),
   as in ``models/release_error_analysis.py``: apogee, perigee and inclination of the
   payload's orbit; an optional release-timing jitter is drawn from the per-case ``seed``.
 
@@ -172,7 +173,7 @@ def release_case(
         seed: seed of the timing error.
     """
     import webmbs as wm
-    from webmbs.release import release_outcome, rigid_tip_state
+    from webmbs.throw.release import release_outcome, rigid_tip_state
 
     spin_rate = v.real("spin_rate", spin_rate, "rad/s")
     tether_length = v.positive("tether_length", tether_length, "m")

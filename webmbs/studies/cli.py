@@ -14,8 +14,8 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from webmbs.cli.scripting import positive_int
 from webmbs.errors import InputError
-from webmbs.scripting import positive_int
 
 if TYPE_CHECKING:  # Dask and matplotlib load only when a study runs
     from webmbs.studies.spec import StudySpec
@@ -69,7 +69,7 @@ def run_spec(
     (``"local"``: a local cluster) and ``workers`` override the spec's. Returns the table
     and the written paths by kind."""
     _one_cluster(scheduler, workers)
-    from webmbs.results import make_folder
+    from webmbs.results.series import make_folder
 
     folder = make_folder(Path(out) if out is not None else spec.out, "the study folder")
     address = spec.scheduler if scheduler is None else scheduler
@@ -97,7 +97,7 @@ def run_spec(
 
 def run(args: argparse.Namespace) -> int:
     """Run the ``study`` command; returns the exit status (module notes)."""
-    from webmbs.cli import printable
+    from webmbs.cli.main import printable
 
     try:
         from webmbs.studies.spec import load_spec

@@ -6,7 +6,7 @@ level of the other parameters; random designs do not): for a verdict such as ``s
 the colour is the fraction of those cases that are True (red 0 to green 1), for any other
 metric its mean on a colour bar. Cases that failed are drawn apart as black crosses.
 Axes are logarithmic for log-scale parameters. Written with
-:func:`webmbs.plotting.save_figure` (atomic).
+:func:`webmbs.viz.plotting.save_figure` (atomic).
 """
 
 from __future__ import annotations
@@ -67,7 +67,7 @@ def stability_map(
     title: str | None = None,
 ) -> Path:
     """Map ``metric`` over parameters ``x`` and ``y`` (module notes); returns the path."""
-    from webmbs.plotting import plt, save_figure  # matplotlib only when plotting
+    from webmbs.viz.plotting import plt, save_figure  # matplotlib only when plotting
 
     check_pairs([(x, y)], table.design.names)
     if metric not in table.metrics:

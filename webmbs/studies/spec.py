@@ -175,7 +175,7 @@ def _resolve_case(target: Any, spec_dir: Path) -> tuple[str, Callable[..., Any]]
         )
     where, name = target.split(":")
     if not where.endswith(".py"):
-        from webmbs.loading import resolve_callable
+        from webmbs.cli.loading import resolve_callable
 
         return target, resolve_callable(target)
     candidates = [Path(where)] if Path(where).is_absolute() else [spec_dir / where, Path(where)]

@@ -2,7 +2,7 @@
 
 A module-level function of an importable module pickles by reference and needs nothing
 here. A function in a script file (``"models/web_cases.py:web_case"``) does not: the
-script is imported under a private module name (:func:`webmbs.loading.load_script`) that
+script is imported under a private module name (:func:`webmbs.cli.loading.load_script`) that
 a worker process cannot import. :class:`CaseFunction` carries the target string instead
 and resolves it, once per process, where it is called.
 """
@@ -15,8 +15,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from webmbs.cli.loading import resolve_callable
 from webmbs.errors import InputError
-from webmbs.loading import resolve_callable
 from webmbs.studies.metrics import Metric, declared_metrics
 
 _SCRIPT_PREFIX = "_webmbs_script_"
@@ -70,7 +70,7 @@ def as_case_function(fn: Any) -> Callable[..., Any]:
     if module.startswith(_SCRIPT_PREFIX):
         raise InputError(
             f"'case_function' {getattr(fn, '__name__', fn)!r} comes from a script loaded by "
-            "webmbs.loading, which worker processes cannot import: pass the target string "
+            "webmbs.cli.loading, which worker processes cannot import: pass the target string "
             "'path/to/file.py:function' instead"
         )
     return fn

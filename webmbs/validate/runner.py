@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from webmbs.errors import InputError
-from webmbs.results import atomic_write
+from webmbs.results.series import atomic_write
 from webmbs.validate.case import CaseResult, Context
 
 

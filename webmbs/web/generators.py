@@ -1,7 +1,7 @@
 """Web generators: square and triangular nets of one material, and a net of any shape.
 
-Thread sections come from the materials table (:func:`webmbs.materials.material`, or a
-:class:`~webmbs.materials.Material`): a solid round thread of ``thread_diameter`` [m].
+Thread sections come from the materials table (:func:`webmbs.catalogue.materials.material`, or a
+:class:`~webmbs.catalogue.materials.Material`): a solid round thread of ``thread_diameter`` [m].
 
 Choices made here (the hub must sit at the origin and be a node):
 
@@ -34,9 +34,9 @@ from typing import Any
 import numpy as np
 
 from webmbs import validators as v
+from webmbs.catalogue.materials import Material
+from webmbs.catalogue.materials import material as material_named
 from webmbs.errors import InputError
-from webmbs.materials import Material
-from webmbs.materials import material as material_named
 from webmbs.web.mesh import MAX_SIZE, WebMesh
 
 

@@ -22,12 +22,12 @@ def reference_mesh(divisions: int) -> WebMesh:
     return square_web(20.0, divisions, material="dyneema", thread_diameter=0.5e-3)
 
 
-# The reference web's knobs for model scripts (webmbs.modelscript): name: (default, unit,
+# The reference web's knobs for model scripts (webmbs.cli.modelscript): name: (default, unit,
 # description), SI; a script adds its own ("divisions", "spins", robots ...).
 REFERENCE_PARAMETERS = {
     "altitude": (500 * km, "m", "altitude of the circular orbit"),
     "side": (20.0, "m", "side of the square web"),
-    "material": ("dyneema", "-", "thread material (webmbs.materials)"),
+    "material": ("dyneema", "-", "thread material (webmbs.catalogue.materials)"),
     "thread_diameter": (0.5e-3, "m", "thread diameter"),
     "spin_rate": (0.5, "rad/s", "spin rate relative to the orbital frame, about the normal"),
     "corner_masses": (2.0, "kg", "mass of each corner satellite"),

@@ -26,7 +26,7 @@ import numpy as np
 
 from webmbs import validators as v
 from webmbs.errors import InputError
-from webmbs.results import Results
+from webmbs.results.series import Results
 
 
 @dataclass(frozen=True)

@@ -58,7 +58,7 @@ import numpy as np
 from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.model.network import BREAK_PREFIX
-from webmbs.results import atomic_write
+from webmbs.results.series import atomic_write
 from webmbs.simulation import Simulation
 from webmbs.solver import SolverSettings
 from webmbs.web.equilibrium import EquilibriumError
@@ -224,7 +224,7 @@ class StabilitySweep:
     def plot(self, path: str | Path, title: str | None = None) -> Path:
         """In-plane and normal centre-of-mass offsets from the hub against time in spin
         periods, one curve per value that ran; written atomically as PNG."""
-        from webmbs.plotting import plt, save_figure  # matplotlib only when plotting
+        from webmbs.viz.plotting import plt, save_figure  # matplotlib only when plotting
 
         fig, axes = plt.subplots(2, 1, figsize=(7.5, 6.0), sharex=True)
         styles = ["-", "--", ":", "-."]

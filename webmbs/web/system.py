@@ -60,11 +60,11 @@ import numpy as np
 
 from webmbs import validators as v
 from webmbs.errors import InputError
-from webmbs.frames import lvlh_basis
 from webmbs.model.bodies import RigidBody
 from webmbs.model.mmet import MotorDrive
 from webmbs.model.network import PointMassNetwork, segment_damping
-from webmbs.orbit import Orbit
+from webmbs.orbits.frames import lvlh_basis
+from webmbs.orbits.orbit import Orbit
 from webmbs.solver import AXIAL_STEP_FACTOR, SolverSettings
 from webmbs.web.equilibrium import MAX_OMEGA, WebEquilibrium, centrifugal_equilibrium
 from webmbs.web.hub import check_hub_radius, equivalent_mesh, hub_network, network_path
@@ -347,7 +347,7 @@ class WebSystem:
         - **Co-rotation** (``co_rotating``; default: on for generalised-alpha in the
           orbital frame, for a web without a rigid hub spinning at its own rate): Exudyn
           integrates in coordinates turning with the web at its inertial spin rate about
-          its normal (:class:`webmbs.frames.CoRotatingFrame`; results stay in the orbital
+          its normal (:class:`webmbs.orbits.frames.CoRotatingFrame`; results stay in the orbital
           frame), where the taut web is at rest, so modified Newton keeps one Jacobian for
           the run. Measured (issue 7), one spin of the 401-node web at 400 steps per spin:
           1.18 -> 0.34 s, and over a quarter spin the end positions err by 6e-7 m against

@@ -9,7 +9,7 @@ angle, ...). Two tools, for any model function ``fn(**parameters) -> {output: va
   point, the linear 1-sigma contribution |d output / d p| sigma_p of each parameter and their
   root-sum-square (the linearly propagated 1-sigma of the output for independent
   parameters), as a :class:`SensitivityTable`.
-- :func:`webmbs.montecarlo.monte_carlo`: independent Gaussian draws of the parameters
+- :func:`webmbs.throw.montecarlo.monte_carlo`: independent Gaussian draws of the parameters
   (numpy ``default_rng`` with a given seed, so runs are reproducible), the outputs
   evaluated for every draw, and their statistics, as a ``MonteCarloResult``.
 
@@ -33,7 +33,7 @@ from types import MappingProxyType
 
 from webmbs import validators as check
 from webmbs.errors import InputError
-from webmbs.release import QUANTITY_UNITS
+from webmbs.throw.release import QUANTITY_UNITS
 
 #: Relative finite-difference step used when a :class:`Parameter` gives none.
 DEFAULT_RELATIVE_STEP = 1e-6
@@ -287,7 +287,7 @@ class SensitivityTable:
         """Horizontal bar chart of the 1-sigma contributions, one panel per output (PNG)."""
         import matplotlib.pyplot as plt
 
-        from webmbs.plotting import save_figure
+        from webmbs.viz.plotting import save_figure
 
         names = [p.name for p in self.parameters]
         fig, axes = plt.subplots(
@@ -321,7 +321,7 @@ def sensitivities(
     ``fn(**{p.name: value})`` returns a mapping output name -> float (other keys ignored).
     For each parameter p (the others at nominal), d f / d p = (f(p + h) - f(p - h)) / (2 h)
     with h = ``p.fd_step``; 2 P + 1 evaluations. ``output_units`` maps output names to units
-    (default: :data:`webmbs.release.QUANTITY_UNITS` for the release quantities, else ``""``).
+    (default: :data:`webmbs.throw.release.QUANTITY_UNITS` for the release quantities, else ``""``).
     A non-finite output (e.g. the apogee of an escaping payload) raises
     :class:`~webmbs.errors.InputError`.
     """

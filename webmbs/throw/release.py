@@ -10,7 +10,7 @@ Exudyn.
 - :func:`rigid_tip_state`: the tip of a *rigid* tether whose centre of mass (CoM) follows a
   Kepler orbit while the tether turns uniformly relative to the orbital (LVLH) frame.
 - Aiming a release (the time or the spin rate that reaches a target) is in
-  :mod:`webmbs.aiming`.
+  :mod:`webmbs.throw.aiming`.
 - Closed-form checks: :func:`hanging_release` (the "7 L" rule of a hanging tether) and
   :func:`spinning_tip_speed` (n R +- omega L).
 
@@ -21,7 +21,7 @@ the orbit's rate thetadot = |r x v| / |r|^2 about z, so the tip's inertial state
 
     r_tip = r_com + arm C u,      v_tip = v_com + arm C [du/dpsi (thetadot + psidot)],
 
-with C = [x y z] the LVLH basis in inertial axes (:func:`webmbs.frames.lvlh_basis`) and the
+with C = [x y z] the LVLH basis in inertial axes (:func:`webmbs.orbits.frames.lvlh_basis`) and the
 bracket :meth:`webmbs.model.attitude.Attitude.direction_rate` (alpha fixed). The tether
 turns at the absolute (inertial) rate thetadot + psidot.
 
@@ -41,11 +41,11 @@ from numpy.typing import ArrayLike
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from webmbs import validators as check
-from webmbs.constants import MU_EARTH, R_EARTH
 from webmbs.errors import InputError
-from webmbs.frames import lvlh_basis
 from webmbs.model.attitude import Attitude
-from webmbs.orbit import Orbit, OsculatingElements, StateVector, elements_from_state
+from webmbs.orbits.constants import MU_EARTH, R_EARTH
+from webmbs.orbits.frames import lvlh_basis
+from webmbs.orbits.orbit import Orbit, OsculatingElements, StateVector, elements_from_state
 
 #: Unit of every named quantity of a :class:`ReleaseOutcome` (see :meth:`ReleaseOutcome.value`).
 QUANTITY_UNITS: Mapping[str, str] = MappingProxyType(
@@ -93,7 +93,7 @@ class ReleaseOutcome:
         ECI velocity of the system's centre of mass at release [m/s], or ``None``; gives
         :attr:`delta_v`.
     elements:
-        The payload's :class:`~webmbs.orbit.OsculatingElements` (derived; ellipse, parabola
+        The payload's :class:`~webmbs.orbits.orbit.OsculatingElements` (derived; ellipse, parabola
         or hyperbola).
     """
 
@@ -213,7 +213,7 @@ class ReleaseOutcome:
     def quantities(self) -> dict[str, float]:
         """Every named quantity as ``{name: value}`` (``delta_v`` only with ``com_velocity``).
 
-        Handy as the output of a model function for :mod:`webmbs.sensitivity`.
+        Handy as the output of a model function for :mod:`webmbs.throw.error_analysis`.
         """
         names = [q for q in QUANTITY_UNITS if q != "delta_v" or self.com_velocity is not None]
         return {q: self.value(q) for q in names}
@@ -268,7 +268,7 @@ def rigid_tip_state(
 ) -> StateVector:
     """ECI position [m] and velocity [m/s] of the tip of a rigid tether at time(s) ``t`` [s].
 
-    The CoM follows ``com_orbit`` (two-body, :meth:`~webmbs.orbit.Orbit.state_at`); the tip
+    The CoM follows ``com_orbit`` (two-body, :meth:`~webmbs.orbits.orbit.Orbit.state_at`); the tip
     is ``arm`` [m] from it along u(psi(t), alpha) of the ZY sequence, with the in-plane angle
     turning uniformly relative to LVLH, psi(t) = ``psi`` + ``spin_rate_rel`` t (``psi`` [rad]
     at the orbit's epoch t = 0, ``spin_rate_rel`` [rad/s] relative to LVLH, positive in the

@@ -1,6 +1,7 @@
-"""``webmbs bench`` against the compiled floor (:mod:`webmbs.floor`, issue 7): the cost per
-RK44 step of webmbs and of the floor at the same step, and the wall time per orbit of both at
-equal accuracy. The row keys are described in :mod:`webmbs.bench`, which calls these."""
+"""``webmbs bench`` against the compiled floor (:mod:`webmbs.bench.numba_floor`, issue 7): the
+cost per RK44 step of webmbs and of the floor at the same step, and the wall time per orbit of
+both at equal accuracy. The row keys are described in :mod:`webmbs.bench.runner`, which calls
+these."""
 
 from __future__ import annotations
 
@@ -19,9 +20,9 @@ FLOOR_NODE_STEPS = 400_000  # ... at most this many node-steps (50 steps at 10 0
 
 def floor_comparison(sim: wm.Simulation) -> dict[str, Any]:
     """Cost per step of webmbs's RK44 (symbolic law) and of the compiled floor
-    (:mod:`webmbs.floor`), same step and model; Nones where the floor does not apply
+    (:mod:`webmbs.bench.numba_floor`), same step and model; Nones where the floor does not apply
     (rigid bodies, motors, reels, robots) or numba is missing, with the reason."""
-    from webmbs.floor import FloorModel, floor_cost_per_step
+    from webmbs.bench.numba_floor import FloorModel, floor_cost_per_step
 
     none = {"rk44_us_per_step": None, "floor_us_per_step": None, "step_ratio_vs_floor": None}
     try:
@@ -66,7 +67,7 @@ def equal_accuracy(sim: wm.Simulation, window: float, wall_per_orbit: float) -> 
     ``FLOOR_STEP_FACTORS / omega_max`` and keeps the largest step that is stable and at
     least as accurate as webmbs; its wall per orbit is its cost per step times the steps
     of an orbit."""
-    from webmbs.floor import FloorModel, floor_cost_per_step, floor_integrate
+    from webmbs.bench.numba_floor import FloorModel, floor_cost_per_step, floor_integrate
 
     solver = sim.solver
     window = max(1, round(window / solver.step)) * solver.step

@@ -20,8 +20,8 @@ errors (a read-only or full disk, an ``--out`` that is a file: the path) print o
 computed and exits with status 1; Ctrl-C or SIGTERM prints one line and exits with status
 130 (``webmbs run`` first saves the results so far, status ``interrupted ...``).
 
-``webmbs run`` takes a model script that follows :mod:`webmbs.modelscript` (``PARAMETERS``
-and ``build(params)``). It loads the script with :func:`webmbs.loading.load_script`, applies
+``webmbs run`` takes a model script that follows :mod:`webmbs.cli.modelscript` (``PARAMETERS``
+and ``build(params)``). It loads the script with :func:`webmbs.cli.loading.load_script`, applies
 the ``--param`` values, runs for ``--t-end`` seconds, ``--orbits`` orbit periods or the
 default duration with a progress bar on stderr, and writes into ``--out``: ``NAME.npz``
 (the results, with the script's parameters in ``metadata["script"]``), ``figures/`` (the
@@ -44,9 +44,9 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
+from webmbs.cli.modelscript import ModelScript, resolve_parameters
+from webmbs.cli.scripting import positive_int
 from webmbs.errors import InputError, SimulationError, WebmbsError
-from webmbs.modelscript import ModelScript, resolve_parameters
-from webmbs.scripting import positive_int
 
 EXPORT_FORMATS = ("pvd", "glb", "ply", "png", "gif")
 #: the exit status of a command stopped by Ctrl-C or SIGTERM (128 + SIGINT)
@@ -120,7 +120,7 @@ def _validate(args: argparse.Namespace) -> int:
 
 
 def _bench(args: argparse.Namespace) -> int:
-    from webmbs import bench
+    from webmbs.bench import runner as bench
 
     _check_patterns("benchmark case", args.k, [c.name for c in (*bench.CASES, *bench.STUDY_CASES)])
     rows = bench.run_all(args.k or None, repeat=args.repeat)
@@ -151,13 +151,13 @@ def _check_patterns(
 
 
 def _demo(args: argparse.Namespace) -> int:
-    from webmbs import demo
+    from webmbs.cli import demo
 
     return demo.main(Path(args.out), quick=args.quick)
 
 
 def _run(args: argparse.Namespace) -> int:
-    from webmbs.results import make_folder
+    from webmbs.results.series import make_folder
 
     script = ModelScript.load(args.model)
     overrides = args.param or ()
@@ -222,7 +222,7 @@ def _interrupted(res: Any) -> Any:
     signum = _received["signal"]
     if signum is None or res.complete or res.status.startswith("interrupted"):
         return res
-    from webmbs.results import Results
+    from webmbs.results.series import Results
 
     t = float(res.time[-1]) if len(res.time) else 0.0
     status = f"interrupted at t = {t:.6g} s ({signal.Signals(signum).name})"
@@ -233,7 +233,7 @@ def _with_script(
     res: Any, script: ModelScript, params: Any, duration: float, overrides: Sequence[str]
 ) -> Any:
     """``res`` with the script's path, duration and parameters in ``metadata["script"]``."""
-    from webmbs.results import Results
+    from webmbs.results.series import Results
 
     script_meta = {
         "path": str(script.path),
@@ -256,7 +256,7 @@ def _with_script(
 def _write_products(res: Any, out: Path, name: str, every: int | None, gif: bool) -> list[Path]:
     from webmbs import exports
     from webmbs.errors import UnknownResultError
-    from webmbs.figures import write_standard_figures
+    from webmbs.viz.figures import write_standard_figures
 
     written: list[Path] = []
     try:
@@ -275,7 +275,7 @@ def _write_products(res: Any, out: Path, name: str, every: int | None, gif: bool
 
 def _export(args: argparse.Namespace) -> int:
     from webmbs import exports
-    from webmbs.results import Results, make_folder
+    from webmbs.results.series import Results, make_folder
 
     source = Path(args.result)
     fmt = args.format
@@ -318,7 +318,7 @@ def _export_target(out: str | None, source: Path, fmt: str) -> Path:
 def describe_file(path: str | Path) -> str:
     """What ``webmbs info`` prints: the header of a results file and its series table,
     read without loading the arrays; control characters from the file are escaped."""
-    from webmbs.results import summarize
+    from webmbs.results.series import summarize
 
     summary = summarize(path)
     header = summary.header

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from webmbs.errors import InputError
-from webmbs.results import make_folder
+from webmbs.results.series import make_folder
 
 
 def script_args(description: str, argv: Sequence[str] | None = None) -> argparse.Namespace:

@@ -9,21 +9,21 @@ Lagrangian of the same dumbbell over the same simulated time):
 ``webmbs bench --json PATH`` writes the list; the keys are a contract (add cases, never
 drop one). Every row also holds ``nodes``, ``memory_rss_mb`` (the process's resident
 memory after the run) and ``memory_case_mb`` (its growth over the case), and the step
-comparison with the compiled floor (:mod:`webmbs.floor`): ``rk44_us_per_step`` (webmbs,
+comparison with the compiled floor (:mod:`webmbs.bench.numba_floor`): ``rk44_us_per_step`` (webmbs,
 RK44 with the symbolic law) and ``floor_us_per_step`` at the same step over 1000 steps,
 and their ratio ``step_ratio_vs_floor`` (None where the floor does not apply: rigid
 bodies, motors, reels, robots; ``floor_note`` says why). Cases with an
 ``accuracy_window`` also get ``ratio_vs_floor``: webmbs's wall per orbit over the floor's at
-its largest step that is as accurate (:func:`webmbs.bench_floor.equal_accuracy`); None elsewhere.
+its largest step that is as accurate (:func:`webmbs.bench.floor.equal_accuracy`); None elsewhere.
 
 Both cores (issue 7): every row gives the Exudyn ``threads`` its ``wall_s`` ran on (1).
 Cases with ``compare_threads`` rerun the same model with ``SolverSettings(threads=2)``
-(:func:`webmbs.bench_cores.thread_comparison`): ``wall_1_thread_s`` (the row's ``wall_s``),
+(:func:`webmbs.bench.cores.thread_comparison`): ``wall_1_thread_s`` (the row's ``wall_s``),
 ``wall_2_threads_s``, ``speedup_2_threads`` and how far the two end states are apart
 (``threads_max_position_diff_m``, ``threads_identical``); None on the other rows.
-:data:`~webmbs.bench_cores.STUDY_CASES` run identical-cost cases through the study runner
+:data:`~webmbs.bench.cores.STUDY_CASES` run identical-cost cases through the study runner
 (:func:`webmbs.studies.run_study`, a Dask LocalCluster) on 1 and on 2 worker processes
-(:func:`~webmbs.bench_cores.run_study_case`): ``wall_1_worker_s``, ``wall_2_workers_s``,
+(:func:`~webmbs.bench.cores.run_study_case`): ``wall_1_worker_s``, ``wall_2_workers_s``,
 ``speedup_2_workers``.
 Those rows carry every key of the other rows, with ``wall_s`` the 2-worker wall time.
 ``cpu_load_1min`` (the load average before the comparison) flags a busy machine, where
@@ -44,15 +44,15 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic, engine
-from webmbs.bench_cores import (
+from webmbs.bench.cores import (
     STUDY_CASES,
     THREAD_KEYS,
     StudyBenchCase,
     run_study_case,
     thread_comparison,
 )
-from webmbs.bench_floor import equal_accuracy, floor_comparison
-from webmbs.bench_models import (
+from webmbs.bench.floor import equal_accuracy, floor_comparison
+from webmbs.bench.models import (
     _deploy_chain,
     _web,
     chain20,
@@ -61,7 +61,7 @@ from webmbs.bench_models import (
     stiff_tether,
     web_400,
 )
-from webmbs.results import atomic_write
+from webmbs.results.series import atomic_write
 from webmbs.units import deg
 
 BASELINE = "scipy_analytic"

@@ -12,11 +12,11 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.analysis import mean_period
 from webmbs.exports import write_pvd
-from webmbs.plotting import compare_plot, plt, save_figure, series_plot
-from webmbs.results import atomic_write, make_folder
+from webmbs.results.analysis import mean_period
+from webmbs.results.series import atomic_write, make_folder
 from webmbs.units import deg, km
+from webmbs.viz.plotting import compare_plot, plt, save_figure, series_plot
 
 # Tolerance of the demo's check: 0.5 % of the libration amplitude. The Exudyn model is an
 # elastic 10-segment chain, the reference a rigid line with the same point masses; their

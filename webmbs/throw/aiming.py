@@ -2,7 +2,8 @@
 
 - :func:`aim_release`: release times in a window where an orbit quantity hits a target, or
   the time that maximises (minimises) it, for any tip-state callable t -> (r, v), e.g.
-  :func:`webmbs.release.rigid_tip_state` or :func:`webmbs.release.interpolated_tip_state`
+  :func:`webmbs.throw.release.rigid_tip_state` or
+  :func:`webmbs.throw.release.interpolated_tip_state`
   of sampled simulation output.
 - :func:`aim_spin_rate`: the spin rate whose best-phase release reaches a target apogee.
 
@@ -23,10 +24,10 @@ from numpy.typing import ArrayLike
 from scipy.optimize import brentq, minimize_scalar
 
 from webmbs import validators as check
-from webmbs.constants import MU_EARTH, R_EARTH
 from webmbs.errors import InputError
-from webmbs.orbit import Orbit, OsculatingElements, elements_from_state
-from webmbs.release import (
+from webmbs.orbits.constants import MU_EARTH, R_EARTH
+from webmbs.orbits.orbit import Orbit, OsculatingElements, elements_from_state
+from webmbs.throw.release import (
     QUANTITY_UNITS,
     ReleaseOutcome,
     TipStateFn,
@@ -178,7 +179,7 @@ def aim_release(
     """The release time in ``t_window`` = (t0, t1) [s] that aims ``quantity``.
 
     ``tip_state(t)`` returns the tip's ECI (r [m], v [m/s]) at t [s] (a pair, e.g. a
-    :class:`~webmbs.orbit.StateVector`). ``quantity`` is one of :data:`AIM_QUANTITIES`.
+    :class:`~webmbs.orbits.orbit.StateVector`). ``quantity`` is one of :data:`AIM_QUANTITIES`.
 
     - ``target`` a number (in the quantity's unit, [m] or [rad]): the quantity is scanned on
       ``samples`` equally spaced times, each sign change of quantity - target is refined with

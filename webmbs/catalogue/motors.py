@@ -4,7 +4,7 @@ The MMET's central facility spins its rotor (tethers and payloads) against a cou
 with a solar-powered motor (McKenzie 2010, ch. 4 and appendix E; Ziegler & Cartmell,
 J. Spacecraft & Rockets 38(6), 2001). A :class:`Motor` gives the torque for a relative speed
 of rotor and stator, is switched off in the Earth's shadow (``powered=False``; see
-:mod:`webmbs.eclipse`), and has closed forms for the spin-up of a pure inertia.
+:mod:`webmbs.orbits.eclipse`), and has closed forms for the spin-up of a pure inertia.
 
 Torque-speed characteristic (``relative_speed`` w [rad/s], positive in the driving sense)::
 
@@ -36,7 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from webmbs import validators as check
-from webmbs.catalogue import lookup
+from webmbs.catalogue.table import lookup
 from webmbs.errors import InputError
 
 #: One revolution per minute [rad/s].
@@ -147,7 +147,7 @@ class Motor:
         """Motor torque [N m] at ``relative_speed`` [rad/s] of rotor to stator (vectorised).
 
         ``powered`` is a bool, or an array of bools (or of 0.0 / 1.0, e.g.
-        :meth:`webmbs.eclipse.Eclipse.illumination`) broadcast against the speeds; unpowered
+        :meth:`webmbs.orbits.eclipse.Eclipse.illumination`) broadcast against the speeds; unpowered
         gives 0. See the module docstring for the four regions. Returns a float for scalar
         inputs.
         """
@@ -335,7 +335,7 @@ _TABLE: tuple[Motor, ...] = (
 #: Canonical name -> :class:`Motor` (read-only).
 MOTORS: Mapping[str, Motor] = MappingProxyType({m.name: m for m in _TABLE})
 
-# Short names accepted by :func:`motor`, in normalised form (see webmbs.catalogue.normalise).
+# Short names accepted by :func:`motor`, in normalised form (see webmbs.catalogue.table.normalise).
 _ALIASES: Mapping[str, str] = MappingProxyType(
     {
         "re40": "maxon RE 40 148867",

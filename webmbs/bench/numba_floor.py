@@ -43,8 +43,8 @@ from typing import Any
 import numpy as np
 
 from webmbs.errors import InputError
-from webmbs.frames import InertialFrame, OrbitalFrame
 from webmbs.model.network import PointMassNetwork
+from webmbs.orbits.frames import InertialFrame, OrbitalFrame
 
 FRAME_KINDS = {"inertial": 0, "orbital": 1, "hill": 2}
 
@@ -311,7 +311,7 @@ def _kernels() -> Any:
         try:
             from numba import njit
         except ImportError as exc:  # numba is in the test extra
-            raise ImportError("webmbs.floor needs numba (pip install numba)") from exc
+            raise ImportError("webmbs.bench.numba_floor needs numba (pip install numba)") from exc
         _rhs_jit = njit(cache=True, fastmath=False)(_rhs)
         _rk4_jit = njit(cache=True, fastmath=False)(_rk4)
     return _rk4_jit

@@ -3,7 +3,7 @@
 Degenerate cases of :func:`elements_from_state` (thresholds ``EQUATORIAL_TOLERANCE`` on sin i
 and ``CIRCULAR_TOLERANCE`` on e): an equatorial orbit has ``raan = 0`` with the node line
 along the inertial x-axis; a circular orbit has ``arg_perigee = 0`` with the true anomaly
-measured from the node (see :mod:`webmbs.orbit`). SI: [m], [m/s], [rad], [m^3/s^2].
+measured from the node (see :mod:`webmbs.orbits.orbit`). SI: [m], [m/s], [rad], [m^3/s^2].
 """
 
 from __future__ import annotations
@@ -15,9 +15,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from webmbs import validators as check
-from webmbs.constants import MU_EARTH, R_EARTH
 from webmbs.errors import InputError
-from webmbs.kepler import TWO_PI
+from webmbs.orbits.constants import MU_EARTH, R_EARTH
+from webmbs.orbits.kepler import TWO_PI
 
 #: Below this eccentricity an orbit is treated as circular by :func:`elements_from_state`.
 CIRCULAR_TOLERANCE = 1e-11

@@ -15,7 +15,7 @@ import numpy as np
 
 from webmbs.exports.topology import Topology
 from webmbs.exports.vtk import write_pvd
-from webmbs.results import Results
+from webmbs.results.series import Results
 
 
 def write_vtk_series(

@@ -7,7 +7,8 @@ Two records:
   propagates analytically with Kepler's equation. Propagating returns a new :class:`Orbit`.
 - :class:`OsculatingElements` the osculating conic of any state (r, v), including parabolic and
   hyperbolic escape (e >= 1), e.g. of a payload released from a tether tip (defined in
-  :mod:`webmbs.elements`, re-exported here; Kepler's equation is in :mod:`webmbs.kepler`).
+  :mod:`webmbs.orbits.elements`, re-exported here; Kepler's equation is in
+  :mod:`webmbs.orbits.kepler`).
 
 Frames and conventions
 ----------------------
@@ -44,16 +45,16 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from webmbs import validators as check
-from webmbs.constants import EARTH, CentralBody
-from webmbs.elements import (
+from webmbs.errors import InputError
+from webmbs.orbits.constants import EARTH, CentralBody
+from webmbs.orbits.elements import (
     CIRCULAR_TOLERANCE,
     EQUATORIAL_TOLERANCE,
     OsculatingElements,
     elements_from_state,
     perifocal_rotation,
 )
-from webmbs.errors import InputError
-from webmbs.kepler import (
+from webmbs.orbits.kepler import (
     TWO_PI,
     eccentric_from_true,
     mean_from_true,
@@ -107,7 +108,7 @@ class Orbit:
     true_anomaly:
         True anomaly at the epoch [rad].
     body:
-        The central body (default :data:`webmbs.constants.EARTH`).
+        The central body (default :data:`webmbs.orbits.constants.EARTH`).
 
     The perigee radius a (1 - e) must exceed the body's radius. Angles are stored as given
     (any finite value); :meth:`propagate` returns the true anomaly in [0, 2 pi). Variants are

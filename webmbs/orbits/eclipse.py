@@ -27,7 +27,7 @@ ECI is the J2000 mean equator and equinox (x towards the mean vernal equinox of 
 the J2000 mean pole), the frame orbit elements are usually given in. :func:`sun_direction`
 can also return the mean equator and equinox *of date*, which the Almanac formulae refer to.
 Times ``t`` [s] of :class:`Eclipse` and :func:`shadow_intervals` are measured from the same
-epoch as the :class:`~webmbs.orbit.Orbit` (its t = 0).
+epoch as the :class:`~webmbs.orbits.orbit.Orbit` (its t = 0).
 """
 
 from __future__ import annotations
@@ -42,9 +42,9 @@ from numpy.typing import ArrayLike
 from scipy.optimize import brentq, minimize_scalar
 
 from webmbs import validators as check
-from webmbs.constants import OBLIQUITY_J2000, R_EARTH
 from webmbs.errors import InputError
-from webmbs.orbit import Orbit
+from webmbs.orbits.constants import OBLIQUITY_J2000, R_EARTH
+from webmbs.orbits.orbit import Orbit
 
 TWO_PI = 2.0 * math.pi
 
@@ -160,7 +160,7 @@ def sun_direction(epoch: datetime | float, frame: str = "j2000") -> np.ndarray:
 
     These are referred to the mean equator and equinox *of date* (``frame="of_date"``).
     The default ``frame="j2000"`` rotates them to the J2000 mean equator and equinox, the ECI
-    frame of :class:`~webmbs.orbit.Orbit`, with the IAU 1976 precession
+    frame of :class:`~webmbs.orbits.orbit.Orbit`, with the IAU 1976 precession
     (:func:`precession_matrix`): the two differ by about 0.014 deg per year from 2000
     (0.34 deg in 2024), more than the formulae's error. Nutation (< 0.006 deg) is neglected.
     Outside 1950-2050 the error grows slowly (a few hundredths of a degree a century away).

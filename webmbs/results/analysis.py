@@ -1,6 +1,6 @@
 """Measurements on time series: periods, drifts, convergence orders.
 
-Plain numpy on arrays or :class:`~webmbs.results.Series`; used by the validation cases and
+Plain numpy on arrays or :class:`~webmbs.results.series.Series`; used by the validation cases and
 useful in user scripts.
 """
 

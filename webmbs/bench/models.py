@@ -1,4 +1,4 @@
-"""The reference models of the benchmark suite (:mod:`webmbs.bench`), built in one place:
+"""The reference models of the benchmark suite (:mod:`webmbs.bench.runner`), built in one place:
 a dumbbell, a stiff 100-segment tether, a 20-node chain, an MMET with a motor, a reeled
 chain and the reference web with or without crawling robots."""
 
@@ -58,7 +58,7 @@ def chain20() -> wm.TetherSystem:
 def mmet_spinup() -> wm.MMET:
     """models/mmet_spinup.py's MMET: 1000 kg facility, 2 x 500 m Dyneema, maxon RE 40 motor
     with an eclipse switch, spinning at 5 n."""
-    from webmbs.eclipse import Eclipse
+    from webmbs.orbits.eclipse import Eclipse
 
     orbit = wm.Orbit.circular(altitude=400 * km)
     return wm.MMET(

@@ -1,9 +1,9 @@
 """Monte Carlo error analysis: Gaussian parameter errors propagated through a model.
 
-:func:`monte_carlo` draws the parameters of :mod:`webmbs.sensitivity` independently
+:func:`monte_carlo` draws the parameters of :mod:`webmbs.throw.error_analysis` independently
 (numpy ``default_rng`` with a given seed, so runs are reproducible), evaluates the model for
 every draw and summarises the outputs; for small sigmas its standard deviation tends to the
-linear propagation of :func:`webmbs.sensitivity.sensitivities` (its own sampling error is
+linear propagation of :func:`webmbs.throw.error_analysis.sensitivities` (its own sampling error is
 about 1 / sqrt(2 n) relative).
 """
 
@@ -18,7 +18,7 @@ import numpy as np
 
 from webmbs import validators as check
 from webmbs.errors import InputError, UnknownResultError
-from webmbs.sensitivity import (
+from webmbs.throw.error_analysis import (
     ModelFn,
     Parameter,
     check_outputs,
@@ -201,7 +201,7 @@ class MonteCarloResult(Mapping[str, SampleColumn]):
         two (PNG)."""
         import matplotlib.pyplot as plt
 
-        from webmbs.plotting import save_figure
+        from webmbs.viz.plotting import save_figure
 
         outs = [self[o] for o in self.outputs]
         panels = len(outs) + (1 if len(outs) >= 2 else 0)

@@ -28,9 +28,9 @@ from typing import Any
 import numpy as np
 
 from webmbs.errors import InputError
-from webmbs.plotting import plt, save_figure
-from webmbs.results import Results
+from webmbs.results.series import Results
 from webmbs.units import deg, km
+from webmbs.viz.plotting import plt, save_figure
 
 FAMILIES = ("tether", "mmet", "web")
 

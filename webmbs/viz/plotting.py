@@ -11,7 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from webmbs.results import Series, atomic_write
+from webmbs.results.series import Series, atomic_write
 
 
 def save_figure(fig: Any, path: str | Path) -> Path:

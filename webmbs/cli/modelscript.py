@@ -122,8 +122,8 @@ class ModelScript:
 
     @classmethod
     def load(cls, path: str | Path) -> ModelScript:
-        """Import ``path`` (:func:`webmbs.loading.load_script`) and check the convention."""
-        from webmbs.loading import load_script
+        """Import ``path`` (:func:`webmbs.cli.loading.load_script`) and check the convention."""
+        from webmbs.cli.loading import load_script
 
         path = Path(path)
         try:
@@ -137,7 +137,7 @@ class ModelScript:
             raise InputError(
                 f"'{path}' does not follow the model-script convention: it must define "
                 "PARAMETERS = {name: (default, unit, description)} and "
-                "build(params) -> (Simulation, duration [s]) (see webmbs.cli)"
+                "build(params) -> (Simulation, duration [s]) (see webmbs.cli.main)"
             )
         spec = check_parameters(module.PARAMETERS, f"{path.name}: PARAMETERS")
         return cls(path=path, module=module, parameters=MappingProxyType(spec))

@@ -18,9 +18,9 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 from webmbs import validators as check
-from webmbs.catalogue import lookup
-from webmbs.constants import G0
+from webmbs.catalogue.table import lookup
 from webmbs.errors import InputError
+from webmbs.orbits.constants import G0
 
 
 @dataclass(frozen=True)
@@ -170,7 +170,8 @@ _TABLE: tuple[Material, ...] = (
 #: Canonical name -> :class:`Material` (read-only).
 MATERIALS: Mapping[str, Material] = MappingProxyType({m.name: m for m in _TABLE})
 
-# Short names accepted by :func:`material`, in normalised form (see webmbs.catalogue.normalise).
+# Short names accepted by :func:`material`, in normalised form
+# (see webmbs.catalogue.table.normalise).
 _ALIASES: Mapping[str, str] = MappingProxyType(
     {
         "dyneema": "Dyneema SK75",

@@ -15,10 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from webmbs.frames import InertialFrame, OrbitalFrame, lvlh_basis
 from webmbs.model.attitude import angles_from_direction
 from webmbs.model.network import BREAK_PREFIX, PointMassNetwork, segment_damping
 from webmbs.model.robots import RobotPath
+from webmbs.orbits.frames import InertialFrame, OrbitalFrame, lvlh_basis
 
 Entry = tuple[np.ndarray, str, str, tuple[str, ...]]
 

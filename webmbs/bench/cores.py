@@ -1,6 +1,6 @@
 """``webmbs bench`` on both cores (issue 7): a case rerun on 2 Exudyn threads, and a study
 of identical-cost cases on 1 and on 2 Dask worker processes. The row keys are described in
-:mod:`webmbs.bench`; these functions are called from it."""
+:mod:`webmbs.bench.runner`; these functions are called from it."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ import webmbs as wm
 from webmbs import engine
 
 if TYPE_CHECKING:
-    from webmbs.bench import BenchCase
+    from webmbs.bench.runner import BenchCase
 
 
 THREAD_KEYS = (
@@ -171,7 +171,7 @@ def run_study_case(case: StudyBenchCase, repeat: int = 1) -> dict[str, Any]:
     gave the same metrics (``workers_identical``). The row holds every key of
     :func:`run_case`'s rows (``wall_s``: the ``workers``-worker study; the floor and thread
     comparisons None)."""
-    from webmbs.bench import AFTER_STARTUP_KEYS, BASELINE, _rss_mb, _scipy_baseline
+    from webmbs.bench.runner import AFTER_STARTUP_KEYS, BASELINE, _rss_mb, _scipy_baseline
     from webmbs.web.study import explicit_solver
 
     web, model = _study_model(case)

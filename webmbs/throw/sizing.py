@@ -37,9 +37,9 @@ from scipy.integrate import quad
 
 from webmbs import validators as check
 from webmbs.analytic.tension import massive_tension_profile
-from webmbs.constants import EARTH_MOON_DISTANCE, MU_EARTH
+from webmbs.catalogue.materials import Material
 from webmbs.errors import InputError
-from webmbs.materials import Material
+from webmbs.orbits.constants import EARTH_MOON_DISTANCE, MU_EARTH
 
 TorqueFn = Callable[[float], float]
 

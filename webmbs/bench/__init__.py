@@ -1,0 +1,1 @@
+"""Benchmarks: the benchmark cases, the compiled floor, and the two-core study runs."""

@@ -1,0 +1,1 @@
+"""Named tables of tether materials and tether motors, looked up by name."""

@@ -1,0 +1,1 @@
+"""The ``webmbs`` command line, the demo, and the model-script convention."""

@@ -1,0 +1,1 @@
+"""Momentum-exchange throws: payload release, aiming, error analysis, Monte Carlo and sizing."""

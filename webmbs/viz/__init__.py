@@ -1,0 +1,1 @@
+"""Figures: headless matplotlib plots of runs and studies."""
