@@ -37,6 +37,7 @@ from webmbs.model.events import EventState, Release
 from webmbs.model.mmet import MMET, ConstantTorque, MotorDrive
 from webmbs.model.network import PointMassNetwork
 from webmbs.model.profiles import ConstantRate, ExponentialLength, LengthFunction, QuinticLength
+from webmbs.model.robots import Robot, with_robots
 from webmbs.model.system import TetherSystem
 from webmbs.model.tether import Tether
 from webmbs.orbits.constants import EARTH, J2_EARTH, MU_EARTH, R_EARTH, CentralBody
@@ -47,6 +48,18 @@ from webmbs.simulation import Simulation
 from webmbs.solver import SolverSettings, default_solver
 
 __version__ = "0.1.0"
+
+# Loaded on first use, so that ``import webmbs`` does not load trimesh (webmbs.web's exports).
+_LAZY = {"WebSystem": "webmbs.web.system"}
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'webmbs' has no attribute {name!r}")
+
 
 __all__ = [
     "EARTH",
@@ -80,6 +93,7 @@ __all__ = [
     "Release",
     "Results",
     "RigidBody",
+    "Robot",
     "Series",
     "Simulation",
     "SimulationError",
@@ -89,10 +103,12 @@ __all__ = [
     "TetherSystem",
     "UnknownResultError",
     "ViscousBrake",
+    "WebSystem",
     "WebmbsError",
     "WebmbsWarning",
     "default_solver",
     "elements_from_state",
     "material",
     "motor",
+    "with_robots",
 ]
