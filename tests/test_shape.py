@@ -34,6 +34,7 @@ PUBLIC_PACKAGES = {
     "catalogue",
     "cli",
     "exports",
+    "model",
     "orbits",
     "results",
     "studies",
