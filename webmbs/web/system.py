@@ -4,55 +4,25 @@
 with its centre of mass on ``orbit``, daughter satellites on its corners and a hub at its
 centre; :meth:`WebSystem.network` discretises it into the point masses and tension-only
 segments the engine builds (:class:`~webmbs.model.network.PointMassNetwork`): one node per
-mesh node, one segment per thread.
+mesh node, one segment per thread (stiffness ``E A / L0``, damping
+:func:`~webmbs.model.network.segment_damping`).
 
-Choices made here:
+- **Spin.** ``spin_rate`` is relative to the LVLH frame, as a tether's ``psi_rate``; the
+  web starts as a rigid body turning at ``omega = spin_rate + n_orb (n . z)`` about its
+  normal ``n`` only (:attr:`WebSystem.inertial_spin_rate`), so a tilted web's normal starts
+  fixed in inertial space.
+- **Start.** At the centrifugal equilibrium (``pretension=True``, hub held at the spin
+  centre, gravity gradient left out) or at the rest shape, with the centre of mass exactly
+  on the orbit and the velocities of the rigid spin.
+- **Hub.** A point mass ``hub_mass``, or a :class:`~webmbs.RigidBody` ``hub``: on the hub
+  node (``hub_radius = 0``) or a rigid body with the hub threads on its rim and optional
+  booms and motor (:mod:`webmbs.web.hub`).
 
-- **Spin.** ``spin_rate`` is the web's rate about its normal relative to the LVLH frame, as
-  ``Attitude.psi_rate`` is a tether's. The web starts as a rigid body spinning about its
-  normal only: its inertial angular velocity is ``omega n`` with
-  ``omega = spin_rate + n_orb (n . z)``, n_orb = |r x v| / r^2 the LVLH frame's rate about
-  the orbit normal z at t = 0 (:attr:`WebSystem.inertial_spin_rate`). The frame's rate
-  across the normal is not given to the web, so a tilted web's normal starts fixed in
-  inertial space (the gyroscopic behaviour of a spinning net) rather than turning with the
-  LVLH frame. For the default normal (the orbit normal) this is exactly a tether's
-  ``psi_rate`` rule: the inertial spin is ``spin_rate + n_orb``.
-- **Plane.** ``normal`` is the web's +z in LVLH components; the web's +x is the local
-  vertical (LVLH x) projected on the web plane, or the along-track direction (LVLH y)
-  projected when the normal is radial, and +y = normal x (+x). The default web lies in the
-  orbit plane with its x axis radial at t = 0.
-- **Pretension.** With ``pretension=True`` the nodes start at the web's centrifugal
-  equilibrium (:func:`~webmbs.web.centrifugal_equilibrium`) at ``|omega|`` with the hub held
-  at the spin centre, so every taut thread starts at its equilibrium stretch and the net
-  does not snap; gravity gradient (n_orb^2 against omega^2) is left out of that balance.
-  With ``pretension=False`` the nodes start at the mesh's rest shape (every thread at its
-  rest length, no tension).
-- **Start.** Node velocities are the rigid spin ``omega n x (r - r_cm)`` plus the orbit's
-  velocity, positions are shifted so that the mass-weighted mean is the orbit's state:
-  the centre of mass is exactly on the orbit at t = 0 and moves with it. For a web whose
-  masses are not balanced about the hub the equilibrium (about the hub) and the spin (about
-  the centre of mass) differ, and the net starts with a transient; a plain square grid
-  (no diagonals, radials or corner tethers: no shear stiffness) with unequal corners has
-  no equilibrium the solver finds (:class:`~webmbs.web.EquilibriumError`, measured for
-  corners unequal by 1 %), so such a web needs ``pretension=False`` or bracing.
-- **Hub.** A point mass ``hub_mass`` on the hub node; or a :class:`~webmbs.RigidBody`
-  ``hub``: with ``hub_radius = 0`` its mass is put on the hub node (its inertia not
-  modelled), with ``hub_radius > 0`` it is a rigid body with the hub threads anchored on its
-  rim (:mod:`webmbs.web.hub`), and ``motor`` (a :class:`~webmbs.model.mmet.MotorDrive`)
-  drives it about the web's normal against its counter-inertia, spinning a turning,
-  pretensioned web up through its rim threads. From exact rest (``spin_rate=0,
-  pretension=False``) the rim only pulls the slack net inward and the hub runs away from
-  it; ``boom_length`` gives the hub rigid booms that hold the corner ties near the corners,
-  and through them the motor spins the net up from rest. Its body axes are the web's axes.
-- **Threads.** Segment stiffness ``E A / L0`` and damping
-  :func:`~webmbs.model.network.segment_damping` with the thread's end masses; the engine's
-  springs carry tension only. A web has no tether chains, so the results hold no attitude
-  angles (psi, alpha); the net's state is in the node, segment and momentum series.
+Why each choice, and what was measured: the design note "Webs" (``docs/design/webs.md``).
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -65,28 +35,13 @@ from webmbs.model.mmet import MotorDrive
 from webmbs.model.network import PointMassNetwork, segment_damping
 from webmbs.orbits.frames import lvlh_basis
 from webmbs.orbits.orbit import Orbit
-from webmbs.solver import AXIAL_STEP_FACTOR, SolverSettings
-from webmbs.web.equilibrium import MAX_OMEGA, WebEquilibrium, centrifugal_equilibrium
-from webmbs.web.hub import check_hub_radius, equivalent_mesh, hub_network, network_path
+from webmbs.solver import SolverSettings
+from webmbs.web import inputs
+from webmbs.web.equilibrium import WebEquilibrium, centrifugal_equilibrium
+from webmbs.web.hub import equivalent_mesh, hub_network, network_path
 from webmbs.web.mesh import WebMesh
-
-
-def web_plane_basis(normal: Any) -> np.ndarray:
-    """Columns: the web's x, y and z (the unit ``normal``) axes in LVLH components [-].
-
-    x is the LVLH x axis projected on the web plane, or LVLH y projected when ``normal`` is
-    within 1e-6 rad of radial; y = z cross x.
-    """
-    z = v.vector3("normal", normal)
-    if not np.linalg.norm(z) > 0.0:
-        raise InputError(f"'normal' must be a non-zero 3-vector [-] (got {z.tolist()})")
-    z = z / np.linalg.norm(z)
-    for axis in np.eye(3)[:2]:
-        x = axis - (axis @ z) * z
-        if np.linalg.norm(x) > 1e-6:
-            break
-    x = x / np.linalg.norm(x)
-    return np.column_stack([x, np.cross(z, x), z])
+from webmbs.web.plane import web_plane_basis
+from webmbs.web.solvers import web_solver
 
 
 @dataclass(frozen=True)
@@ -128,97 +83,24 @@ class WebSystem:
     boom_length: float = 0.0
 
     def __post_init__(self) -> None:
-        for name, kind, phrase in [("orbit", Orbit, "an Orbit"), ("mesh", WebMesh, "a WebMesh")]:
-            if not isinstance(getattr(self, name), kind):
-                raise InputError(
-                    f"'{name}' must be {phrase} (got {type(getattr(self, name)).__name__})"
-                )
-        mesh = self.mesh
-        if mesh.hub is None:
-            raise InputError(
-                "'mesh' must have a hub node (the spin centre, at its origin) (got hub=None)"
-            )
-        object.__setattr__(self, "spin_rate", v.real("spin_rate", self.spin_rate, "rad/s"))
-        if abs(self.spin_rate) > MAX_OMEGA:
-            raise InputError(
-                f"'spin_rate' must be within +-{MAX_OMEGA:g} [rad/s] (got {self.spin_rate!r})"
-            )
-        n_corners = len(mesh.corners)
-        given = v.numeric_array("corner_masses", self.corner_masses, "a real number", "kg")
-        if given.ndim == 0:
-            each = v.non_negative("corner_masses", self.corner_masses, "kg")
-            if each > 0.0 and n_corners == 0:
-                raise InputError(
-                    f"'corner_masses' must be 0 [kg]: the mesh has no corners (got {each!r})"
-                )
-            corners: float | tuple[float, ...] = each
-        else:
-            arr = v.real_array("corner_masses", self.corner_masses, "kg")
-            if arr.shape != (n_corners,):
-                raise InputError(
-                    f"'corner_masses' must be one number or {n_corners} values [kg], one per "
-                    f"corner of the mesh (got shape {arr.shape})"
-                )
-            if (arr < 0).any():
-                raise InputError(f"'corner_masses' must be >= 0 [kg] (got {float(arr.min())!r})")
-            corners = tuple(float(x) for x in arr)
-        object.__setattr__(self, "corner_masses", corners)
-        object.__setattr__(self, "hub_mass", v.non_negative("hub_mass", self.hub_mass, "kg"))
-        if self.hub is not None:
-            if not isinstance(self.hub, RigidBody):
-                raise InputError(
-                    f"'hub' must be a RigidBody or None (got {type(self.hub).__name__})"
-                )
-            if self.hub_mass != 0.0:
-                raise InputError(
-                    "give either 'hub' (a RigidBody, its mass on the hub node) or 'hub_mass' "
-                    f"[kg], not both (got hub_mass={self.hub_mass!r} with hub {self.hub.name!r})"
-                )
-        object.__setattr__(self, "hub_radius", v.non_negative("hub_radius", self.hub_radius, "m"))
-        if self.hub_radius > 0.0 and self.hub is None:
-            raise InputError(
-                "'hub_radius' > 0 needs a rigid 'hub' (a RigidBody) to anchor the threads "
-                f"on (got hub=None, hub_radius={self.hub_radius!r} m)"
-            )
-        object.__setattr__(
-            self, "boom_length", v.non_negative("boom_length", self.boom_length, "m")
+        inputs.check_orbit_and_mesh(self.orbit, self.mesh)
+        self._keep("spin_rate", inputs.spin_rate(self.spin_rate))
+        self._keep(
+            "corner_masses", inputs.corner_masses(self.corner_masses, len(self.mesh.corners))
         )
-        if self.boom_length > 0.0 and self.hub_radius == 0.0:
-            raise InputError(
-                "'boom_length' > 0 needs a rigid 'hub' with 'hub_radius' > 0 [m] to carry the "
-                f"booms (got hub_radius={self.hub_radius!r}, boom_length={self.boom_length!r})"
-            )
-        if self.hub_radius > 0.0:
-            check_hub_radius(mesh, self.hub_radius, self.boom_length)
-        if self.motor is not None:
-            if not isinstance(self.motor, MotorDrive):
-                raise InputError(
-                    f"'motor' must be a MotorDrive or None (got {type(self.motor).__name__})"
-                )
-            if self.hub_radius == 0.0:
-                raise InputError(
-                    "'motor' drives a rigid hub: give 'hub' (a RigidBody) and 'hub_radius' > 0 "
-                    f"[m] (got hub_radius={self.hub_radius!r})"
-                )
-        normal = web_plane_basis(self.normal)[:, 2]
-        object.__setattr__(self, "normal", tuple(float(x) for x in normal))
-        object.__setattr__(
-            self, "damping_ratio", v.non_negative("damping_ratio", self.damping_ratio)
-        )
-        if not isinstance(self.pretension, bool):
-            raise InputError(f"'pretension' must be True or False (got {self.pretension!r})")
-        if self.pretension and self.spin_rate == 0.0:
-            raise InputError(
-                "a web at rest (spin_rate=0) has no centrifugal pretension to start from: give "
-                "pretension=False to start at the mesh's rest shape (got pretension=True)"
-            )
-        masses = self.node_masses()
-        if not np.all(masses > 0.0):
-            k = int(np.argmin(masses))
-            raise InputError(
-                f"'mesh' node {k} ({mesh.node_names[k]!r}) has no mass (threads of zero density "
-                "and no corner or hub mass on it): every node needs mass > 0 [kg]"
-            )
+        self._keep("hub_mass", inputs.hub_mass(self.hub_mass, self.hub))
+        radius, boom = inputs.hub_geometry(self.mesh, self.hub, self.hub_radius, self.boom_length)
+        self._keep("hub_radius", radius)
+        self._keep("boom_length", boom)
+        inputs.check_motor(self.motor, self.hub_radius)
+        self._keep("normal", tuple(float(x) for x in web_plane_basis(self.normal)[:, 2]))
+        self._keep("damping_ratio", v.non_negative("damping_ratio", self.damping_ratio))
+        inputs.check_start(self.pretension, self.spin_rate)
+        inputs.check_node_masses(self.mesh, self.node_masses())
+
+    def _keep(self, name: str, value: Any) -> None:
+        """Store a checked value on the frozen record."""
+        object.__setattr__(self, name, value)
 
     # -- derived quantities ------------------------------------------------------------------
 
@@ -342,101 +224,40 @@ class WebSystem:
         spin_rate: float | None = None,
         co_rotating: bool | None = None,
     ) -> SolverSettings:
-        """Integrator settings that suit a spinning web, ``samples_per_spin`` samples per spin.
+        """Integrator settings that suit this spinning web (:func:`~webmbs.web.web_solver`).
 
-        - **Co-rotation** (``co_rotating``; default: on for generalised-alpha in the
-          orbital frame, for a web without a rigid hub spinning at its own rate): Exudyn
-          integrates in coordinates turning with the web at its inertial spin rate about
-          its normal (:class:`webmbs.orbits.frames.CoRotatingFrame`; results stay in the orbital
-          frame), where the taut web is at rest, so modified Newton keeps one Jacobian for
-          the run. Measured (issue 7), one spin of the 401-node web at 400 steps per spin:
-          1.18 -> 0.34 s, and over a quarter spin the end positions err by 6e-7 m against
-          3.6e-4 m in the orbital frame (RK4 reference at a quarter of its stability
-          step); 10 x 10 web with four robots, half a spin at 800 steps per spin: 0.67 ->
-          0.45 s, 1.2e-4 against 1.7e-3 m from RK44 at the threads' step.
+        In the orbital or Hill frame, generalised-alpha with the threads' active set; in the
+        inertial frame or with ``explicit``, RK44 (an implicit scheme would leak the error of
+        7e6 m coordinates into the motion). Measurements: the design note "Webs".
 
-        - A taut web (``slack=False``) in the orbital or Hill frame: generalised-alpha
-          (spectral radius 0.8) with ``steps_per_spin`` (default 400) steps per spin
-          period. Measured on
-          the 20 m, 8 x 8 Dyneema web of ``models/square_web_spin.py``: at 400 steps per
-          spin its spin rate and peak tension match RK44 at the axial step (5.7e-5 s, 44
-          times the cost) to 1e-5 over half a spin.
-        - A web whose threads go slack (robots, asymmetry, a start from the rest shape),
-          ``slack=True``: generalised-alpha with spectral radius 0 and the threads' active
-          set (:mod:`webmbs.engine.slack`), ``steps_per_spin`` (default 800) steps per
-          spin. Measured on the 6 x 6 reference web with four 0.5 kg robots over one spin
-          against RK44 at 1.5 / omega_max (55 000 steps): the CoM offset 0.11988 /
-          0.12009 / 0.12018 / 0.12022 m at 400 / 800 / 1600 / 3200 steps per spin against
-          0.12027 m (first order, from the switching), peak tension within 1e-5. The
-          spin rate carries the scheme's start-up error, O(h^2): 1.1e-4 at 400 steps
-          per spin, 3e-5 at 800. On the 401-node web with four robots over one spin
-          (7.3 s against 438 s) slack fraction, peak tension and CoM offset agree sample
-          by sample until the robots break the symmetry at t = 10 s; after it RK44's
-          axial modes ring (46 % of the threads momentarily slack, +1.4 % peak tension)
-          where this solver damps them (8-9 %): for snap loads use ``explicit=True``.
-          Spectral radius 0.5 and 0.8 made the 400-node web
-          collapse (0.8 also the 6 x 6 one at 1600 steps per spin); 0 stayed stable from
-          200 to 3200.
-        - ``explicit=True``, and always in the inertial frame: RK44. With ``slack`` at
-          ``step_factor`` times the axial step ``0.5 / omega_max`` (default
-          h omega_max = 1.5; RK4 is stable to 2.83); without, the axial step
-          (as :func:`webmbs.solver.default_solver`). Generalised-alpha would leak the inertial
-          frame's 7e6 m coordinates' error into the motion.
+        Args:
+            frame: ``"orbital"``, ``"hill"`` or ``"inertial"``.
+            steps_per_spin: generalised-alpha steps per spin period, >= 20; default 400
+                (taut) or 800 (``slack``).
+            slack: threads may go slack (robots, asymmetry, a start from rest): spectral
+                radius 0 instead of 0.8, or with RK44 ``step_factor`` times the axial step.
+            explicit: RK44 in any frame (for snap loads: it does not damp axial modes).
+            step_factor: RK44's step over the axial step ``0.5 / omega_max`` with ``slack``,
+                in (0, 5.6] (default 3: h omega_max = 1.5; RK4 is stable to 2.83).
+            samples_per_spin: stored samples per spin period, >= 4.
+            spin_rate: size steps and samples by this rate's period [rad/s] instead of the
+                web's own (needed for a web spun up from rest).
+            co_rotating: integrate in coordinates turning with the web (None: whenever it
+                can, in the orbital frame with no rigid hub and the web's own rate).
 
-        ``spin_rate`` [rad/s] sizes the steps and samples by that rate's period instead of
-        the web's own: a web spun up from rest (``spin_rate=0``) has no period of its own,
-        so give the rate it is spun up to.
+        Raises:
+            InputError: a bad argument, named.
         """
-        v.one_of("frame", frame, ("orbital", "hill", "inertial"))
-        if steps_per_spin is None:
-            steps_per_spin = 800 if slack else 400
-        steps = v.integer_at_least("steps_per_spin", steps_per_spin, 20)
-        samples = v.integer_at_least("samples_per_spin", samples_per_spin, 4)
-        factor = v.in_range("step_factor", step_factor, 0.0, 2.8 / AXIAL_STEP_FACTOR, low_open=True)
-        for name, flag in (("slack", slack), ("explicit", explicit)):
-            if not isinstance(flag, bool):
-                raise InputError(f"'{name}' must be True or False (got {flag!r})")
-        if spin_rate is None:
-            if self.spin_rate == 0.0:
-                raise InputError(
-                    "a web that starts at rest (spin_rate=0) has no spin period to size the "
-                    "steps by: give 'spin_rate', the rate [rad/s] it is spun up to"
-                )
-            period = self.spin_period
-        else:
-            period = 2.0 * np.pi / v.positive("spin_rate", abs(spin_rate), "rad/s")
-        interval = period / samples
-        if frame == "inertial" or explicit:
-            omega_max = self.network().highest_axial_frequency()
-            # the axial step 0.5 / omega_max of default_solver, times step_factor if slack
-            scale = (factor if slack else 1.0) * AXIAL_STEP_FACTOR
-            step = scale / omega_max if omega_max > 0 else interval
-            step = interval / max(1, math.ceil(interval / min(step, interval) - 1e-9))
-            return SolverSettings(method="RK44", step=step, output_interval=interval)
-        step = period / steps
-        eligible = frame == "orbital" and self.hub is None and spin_rate is None
-        if co_rotating is None:
-            co_rotating = eligible
-        elif not isinstance(co_rotating, bool):
-            raise InputError(f"'co_rotating' must be True, False or None (got {co_rotating!r})")
-        elif co_rotating and not eligible:
-            raise InputError(
-                "'co_rotating' needs frame 'orbital', no rigid hub and the web's own spin "
-                f"rate (got frame={frame!r}, hub={getattr(self.hub, 'name', None)!r}, "
-                f"spin_rate={spin_rate!r})"
-            )
-        return SolverSettings(
-            method="GeneralizedAlpha",
-            step=step,
-            output_interval=max(step, interval),
-            spectral_radius=0.0 if slack else 0.8,
-            thread_law="active_set",
-            # in the orbital frame the web turns under its stiff threads: a Jacobian one
-            # step old makes modified Newton diverge (issue 7;
-            # SolverSettings.jacobian_every_step); co-rotating, it stands still
-            jacobian_every_step=not co_rotating,
-            co_rotation_rate=self.inertial_spin_rate if co_rotating else None,
-            co_rotation_axis=tuple(float(c) for c in web_plane_basis(self.normal)[:, 2]),
+        return web_solver(
+            self,
+            frame,
+            steps_per_spin,
+            slack=slack,
+            explicit=explicit,
+            step_factor=step_factor,
+            samples_per_spin=samples_per_spin,
+            spin_rate=spin_rate,
+            co_rotating=co_rotating,
         )
 
     # -- discretisation ----------------------------------------------------------------------
