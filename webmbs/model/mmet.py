@@ -139,6 +139,33 @@ class MotorDrive:
 
 
 @dataclass(frozen=True)
+class _Line:
+    """The MMET's line at t = 0, payload A to payload B: its points' masses [kg], the rest
+    lengths [m] and spring constants [N/m] of the gaps between them (the two next to the
+    facility span the hub radius too), and each arm's free segment length [m] and spring
+    constant [N/m]; ``na``, ``nb``: points on arm A (0 with one arm) and arm B."""
+
+    na: int
+    nb: int
+    len_a: float
+    len_b: float
+    k_seg_a: float
+    k_seg_b: float
+    facility_mass: float
+    masses: np.ndarray
+    rest: np.ndarray
+    stiffness: np.ndarray
+
+
+def _section(t: Tether, attr: str) -> float:
+    """The tether's area [m^2] (``attr == "area"``) or its material's strength [Pa], NaN
+    if unknown."""
+    if attr == "area":
+        return np.nan if t.area is None else t.area
+    return np.nan if t.material is None else t.material.ultimate_strength
+
+
+@dataclass(frozen=True)
 class MMET:
     """A motorised momentum-exchange tether with its centre of mass on ``orbit``.
 
@@ -181,6 +208,23 @@ class MMET:
         object.__setattr__(
             self, "releases", v.records("releases", self.releases, "Release records")
         )
+        self._check_releases()
+        self._check_parts()
+        shortest = min(t.length for t in self.arms)
+        if not self.hub_radius < shortest:
+            raise InputError(
+                f"'hub_radius' must be < the shortest arm's tether length {shortest!r} [m] "
+                f"(got {self.hub_radius!r})"
+            )
+        if self.reel is not None:
+            if not isinstance(self.reel, Reel):
+                raise InputError(f"'reel' must be a Reel or None (got {type(self.reel).__name__})")
+            arm_a, arm_b = self.arms
+            for arm in (arm_a, arm_b) if self.payload_a is not None else (arm_b,):
+                self.reel.check_against(arm.length)
+
+    def _check_releases(self) -> None:
+        """Each release names an end that exists, of an MMET that spins by then."""
         for r in self.releases:
             if not isinstance(r, Release) or r.end not in ("payload_a", "payload_b"):
                 raise InputError(
@@ -202,6 +246,9 @@ class MMET:
                     f"release of {r.end} at t = {r.time!r} s is before the spin-up: the motor "
                     f"starts at on_time = {self.drive.on_time!r} s and the MMET starts at rest"
                 )
+
+    def _check_parts(self) -> None:
+        """The kind of every part, and a positive hub radius [m]."""
         if self.payload_a is not None and not isinstance(self.payload_a, PointMass):
             raise InputError(
                 f"'payload_a' must be a PointMass, or None for a facility at end A "
@@ -227,18 +274,6 @@ class MMET:
             raise InputError(
                 f"'tether_b' must be a Tether or None (got {type(self.tether_b).__name__})"
             )
-        shortest = min(t.length for t in self.arms)
-        if not self.hub_radius < shortest:
-            raise InputError(
-                f"'hub_radius' must be < the shortest arm's tether length {shortest!r} [m] "
-                f"(got {self.hub_radius!r})"
-            )
-        if self.reel is not None:
-            if not isinstance(self.reel, Reel):
-                raise InputError(f"'reel' must be a Reel or None (got {type(self.reel).__name__})")
-            arm_a, arm_b = self.arms
-            for arm in (arm_a, arm_b) if self.payload_a is not None else (arm_b,):
-                self.reel.check_against(arm.length)
 
     @property
     def arms(self) -> tuple[Tether, Tether]:
@@ -258,6 +293,43 @@ class MMET:
 
     def network(self) -> PointMassNetwork:
         """Payload A, arm A's nodes, the facility, arm B's nodes, payload B on one line."""
+        arm_a, arm_b = self.arms
+        line = self._line()
+        na, nb = line.na, line.nb
+        positions, velocities, body = self._start(line)
+        rows = [i for i in range(len(line.masses)) if i != na]  # the nodes: not the facility
+        segments, chains = self._topology(na, nb)
+        seg = np.array(segments)
+        k = np.array([line.k_seg_a] * na + [line.k_seg_b] * nb)
+        node_masses = line.masses[rows]
+        gap = self.hub_radius
+        two_arms = self.payload_a is not None
+        return PointMassNetwork(
+            masses=node_masses,
+            positions=positions[rows],
+            velocities=velocities[rows],
+            segments=seg,
+            rest_lengths=np.array([line.len_a] * na + [line.len_b] * nb),
+            stiffness=k,
+            damping=self._damping(seg, k, node_masses, line.facility_mass, na, nb),
+            areas=np.array([_section(arm_a, "area")] * na + [_section(arm_b, "area")] * nb),
+            strengths=np.array([_section(arm_a, "s")] * na + [_section(arm_b, "s")] * nb),
+            mu=self.orbit.mu,
+            chains=chains,
+            node_names=self._node_names(na, nb),
+            bodies=(body,),
+            attachments=np.array([[-gap, 0, 0], [gap, 0, 0]] if two_arms else [[gap, 0, 0]], float),
+            attachment_body=np.zeros(2 if two_arms else 1, dtype=np.int64),
+            torques=self._torques(),
+            cuts=tuple(
+                release_cut(r, 0 if r.end == "payload_a" else len(seg) - 1, 0, na + nb - 1)
+                for r in self.releases
+            ),
+            drives=self._drives(chains, na, nb),
+        )
+
+    def _line(self) -> _Line:
+        """The line's points and gaps at t = 0 (free lengths, with a reel)."""
         arm_a, arm_b = self.arms
         two_arms = self.payload_a is not None
         na, nb = (arm_a.n_segments if two_arms else 0), arm_b.n_segments
@@ -279,52 +351,66 @@ class MMET:
             masses_a[0] = self.payload_a.mass + 0.5 * seg_a
         masses_b = np.full(nb, seg_b)
         masses_b[-1] = self.payload_b.mass + 0.5 * seg_b
-        line_masses = np.concatenate([masses_a, [facility_mass], masses_b])
         # the gaps next to the facility hold one segment plus the rigid hub radius; give
         # them the segment's compliance stretched over the longer gap (these place the
         # nodes at t = 0 only; the network's segment runs from the rim attachment)
         gap = self.hub_radius
         rest_a = [*[len_a] * (na - 1), len_a + gap][:na]
         k_a = [*[k_seg_a] * (na - 1), k_seg_a * (1 + gap / len_a)][:na]
-        rest = np.array([*rest_a, len_b + gap, *[len_b] * (nb - 1)])
-        k_line = np.array([*k_a, k_seg_b * (1 + gap / len_b), *[k_seg_b] * (nb - 1)])
-        line = LineStart.of(self.orbit, self.attitude)
-        check_start_strain(
-            self.attitude,
-            line,
-            line_masses,
-            rest,
-            k_line,
-            arm_a.length + arm_b.length,
-            self.orbit.mu,
+        return _Line(
+            na=na,
+            nb=nb,
+            len_a=len_a,
+            len_b=len_b,
+            k_seg_a=k_seg_a,
+            k_seg_b=k_seg_b,
+            facility_mass=facility_mass,
+            masses=np.concatenate([masses_a, [facility_mass], masses_b]),
+            rest=np.array([*rest_a, len_b + gap, *[len_b] * (nb - 1)]),
+            stiffness=np.array([*k_a, k_seg_b * (1 + gap / len_b), *[k_seg_b] * (nb - 1)]),
         )
-        s, _ = line_offsets(line_masses, rest, k_line, line.axial_rate_sq)
-        check_above_surface(line, s, arm_a.length + arm_b.length, self.orbit.body)
-        basis, u_l = line.basis, line.direction
-        u, du = basis @ u_l, basis @ line.direction_rate
-        r_c, v_c = line.com_position, line.com_velocity
-        centre = na  # index of the facility on the line
+
+    def _start(self, line: _Line) -> tuple[np.ndarray, np.ndarray, BodyState]:
+        """Positions [m] and velocities [m/s] of the line's points, facility included,
+        and the facility's state at t = 0; the checks of a physical start."""
+        arm_a, arm_b = self.arms
+        start = LineStart.of(self.orbit, self.attitude)
+        span = arm_a.length + arm_b.length
+        check_start_strain(
+            self.attitude, start, line.masses, line.rest, line.stiffness, span, self.orbit.mu
+        )
+        s, _ = line_offsets(line.masses, line.rest, line.stiffness, start.axial_rate_sq)
+        check_above_surface(start, s, span, self.orbit.body)
+        basis, u_l = start.basis, start.direction
+        u, du = basis @ u_l, basis @ start.direction_rate
+        r_c, v_c = start.com_position, start.com_velocity
+        centre = line.na  # index of the facility on the line
         positions = r_c + np.outer(s, u)
         velocities = v_c + np.outer(s, du)
         check_start_velocities(self.attitude, velocities)
         if self.reel is not None:
-            velocities += np.outer(self._payout_velocity(line_masses, centre), u)
-        node_rows = [i for i in range(len(s)) if i != centre]
+            velocities += np.outer(self._payout_velocity(line.masses, centre), u)
         # facility orientation: x along the line, z normal to the plane of u and du/dpsi
         z_l = np.cross(u_l, self.attitude.partials()[0])
         z = basis @ (z_l / np.linalg.norm(z_l))
         rotation = np.column_stack([u, np.cross(z, u), z])
         body = BodyState(
             name=self.facility.name,
-            mass=facility_mass,
+            mass=line.facility_mass,
             inertia=self.facility.inertia,
             position=positions[centre],
             velocity=velocities[centre],
             rotation=rotation,
             angular_velocity=np.cross(u, du),
         )
-        n_nodes = len(node_rows)
-        # anchor indices of the attachments (arm A's only with two arms)
+        return positions, velocities, body
+
+    def _topology(self, na: int, nb: int) -> tuple[list[tuple[int, int]], dict[str, np.ndarray]]:
+        """The segments (anchor pairs, payload A to payload B) and the chains, nodes
+        ``0 .. na - 1`` on arm A (payload A first), ``na .. na + nb - 1`` on arm B (payload
+        B last), then the attachments (arm A's only with two arms)."""
+        two_arms = self.payload_a is not None
+        n_nodes = na + nb
         att_a, att_b = (n_nodes, n_nodes + 1) if two_arms else (None, n_nodes)
         nodes_a = list(range(na))  # payload A ... innermost A node
         nodes_b = list(range(na, na + nb))  # innermost B ... payload B
@@ -333,43 +419,6 @@ class MMET:
             segments.append((nodes_a[-1], att_a))
         segments.append((att_b, nodes_b[0]))
         segments += [(nodes_b[k], nodes_b[k + 1]) for k in range(nb - 1)]
-        node_masses = line_masses[node_rows]
-        anchor_mass = np.concatenate([node_masses, [facility_mass] * (2 if two_arms else 1)])
-        seg = np.array(segments)
-        k = np.array([k_seg_a] * na + [k_seg_b] * nb)
-        zeta = np.array([arm_a.damping_ratio] * na + [arm_b.damping_ratio] * nb)
-        damping = np.array(
-            [
-                segment_damping(
-                    np.array([kk]), np.array([anchor_mass[i]]), np.array([anchor_mass[j]]), z_
-                )[0]
-                for (i, j), kk, z_ in zip(seg, k, zeta, strict=True)
-            ]
-        )
-
-        def section(t: Tether, attr: str) -> float:
-            if attr == "area":
-                return np.nan if t.area is None else t.area
-            return np.nan if t.material is None else t.material.ultimate_strength
-
-        torques = ()
-        if self.drive is not None:
-            torques = (
-                BodyTorque(
-                    body=0,
-                    axis=(0.0, 0.0, 1.0),
-                    law=self.drive.torque,
-                    counter_inertia=self.drive.counter_inertia,
-                    needs_position=self.drive.eclipse is not None,
-                    update_interval=self.drive.update_interval,
-                ),
-            )
-        names = (
-            *([self.payload_a.name] if two_arms else []),
-            *[f"arm_a{i}" for i in range(1, na)],
-            *[f"arm_b{i}" for i in range(1, nb)],
-            self.payload_b.name,
-        )
         chains = (
             {
                 "tether": np.array([*nodes_a, att_a, att_b, *nodes_b]),
@@ -379,36 +428,66 @@ class MMET:
             if two_arms
             else {"tether": np.array([att_b, *nodes_b])}
         )
-        drives = ()
-        if self.reel is not None:
-            # each arm's chain from its attachment outward; its segments in the same order
-            arms = [("arm_a", arm_a, range(na - 1, -1, -1)), ("arm_b", arm_b, range(na, na + nb))]
-            if not two_arms:
-                arms = [("tether", arm_b, range(nb))]
-            drives = tuple(self._drive(name, arm, chains[name], seg_k) for name, arm, seg_k in arms)
-        return PointMassNetwork(
-            masses=node_masses,
-            positions=positions[node_rows],
-            velocities=velocities[node_rows],
-            segments=seg,
-            rest_lengths=np.array([len_a] * na + [len_b] * nb),
-            stiffness=k,
-            damping=damping,
-            areas=np.array([section(arm_a, "area")] * na + [section(arm_b, "area")] * nb),
-            strengths=np.array([section(arm_a, "s")] * na + [section(arm_b, "s")] * nb),
-            mu=self.orbit.mu,
-            chains=chains,
-            node_names=names,
-            bodies=(body,),
-            attachments=np.array([[-gap, 0, 0], [gap, 0, 0]] if two_arms else [[gap, 0, 0]], float),
-            attachment_body=np.zeros(2 if two_arms else 1, dtype=np.int64),
-            torques=torques,
-            cuts=tuple(
-                release_cut(r, 0 if r.end == "payload_a" else len(seg) - 1, 0, n_nodes - 1)
-                for r in self.releases
-            ),
-            drives=drives,
+        return segments, chains
+
+    def _damping(
+        self,
+        seg: np.ndarray,
+        k: np.ndarray,
+        node_masses: np.ndarray,
+        facility_mass: float,
+        na: int,
+        nb: int,
+    ) -> np.ndarray:
+        """Every segment's viscous coefficient [N s/m], from its arm's damping ratio and
+        the masses at its two anchors (an attachment's: the facility's)."""
+        arm_a, arm_b = self.arms
+        n_attachments = 2 if self.payload_a is not None else 1
+        anchor_mass = np.concatenate([node_masses, [facility_mass] * n_attachments])
+        zeta = np.array([arm_a.damping_ratio] * na + [arm_b.damping_ratio] * nb)
+        return np.array(
+            [
+                segment_damping(
+                    np.array([kk]), np.array([anchor_mass[i]]), np.array([anchor_mass[j]]), z_
+                )[0]
+                for (i, j), kk, z_ in zip(seg, k, zeta, strict=True)
+            ]
         )
+
+    def _node_names(self, na: int, nb: int) -> tuple[str, ...]:
+        """Payload A's name, the arms' interior nodes, payload B's name."""
+        return (
+            *([self.payload_a.name] if self.payload_a is not None else []),
+            *[f"arm_a{i}" for i in range(1, na)],
+            *[f"arm_b{i}" for i in range(1, nb)],
+            self.payload_b.name,
+        )
+
+    def _torques(self) -> tuple[BodyTorque, ...]:
+        """The motor's torque on the facility about its spin axis (none without a drive)."""
+        if self.drive is None:
+            return ()
+        return (
+            BodyTorque(
+                body=0,
+                axis=(0.0, 0.0, 1.0),
+                law=self.drive.torque,
+                counter_inertia=self.drive.counter_inertia,
+                needs_position=self.drive.eclipse is not None,
+                update_interval=self.drive.update_interval,
+            ),
+        )
+
+    def _drives(self, chains: dict[str, np.ndarray], na: int, nb: int) -> tuple[LengthDrive, ...]:
+        """One length drive per reeled arm (none without a reel)."""
+        if self.reel is None:
+            return ()
+        arm_a, arm_b = self.arms
+        # each arm's chain from its attachment outward; its segments in the same order
+        arms = [("arm_a", arm_a, range(na - 1, -1, -1)), ("arm_b", arm_b, range(na, na + nb))]
+        if self.payload_a is None:
+            arms = [("tether", arm_b, range(nb))]
+        return tuple(self._drive(name, arm, chains[name], seg_k) for name, arm, seg_k in arms)
 
     def _payout_velocity(self, line_masses: np.ndarray, centre: int) -> np.ndarray:
         """Velocities [m/s] along the line (payload A to B) of the line points of arms

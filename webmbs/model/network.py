@@ -292,7 +292,19 @@ class PointMassNetwork:
                 )
         if n == 0:
             raise InputError("a network needs at least one node (got 0)")
-        n_anchor = n + len(self.attachment_body)
+        self._check_links()
+        self._check_values()
+        if not self.node_names:
+            object.__setattr__(self, "node_names", tuple(f"node{i}" for i in range(n)))
+        object.__setattr__(self, "robots", tuple(self.robots))
+        check_robots(self)
+        object.__setattr__(
+            self, "chains", {k: _frozen(c, np.int64) for k, c in self.chains.items()}
+        )
+
+    def _check_links(self) -> None:
+        """Attachments, cuts, drives and torques refer to parts of this network."""
+        s = len(self.segments)
         if len(self.attachment_body) and (
             self.attachment_body.min() < 0 or self.attachment_body.max() >= len(self.bodies)
         ):
@@ -311,13 +323,18 @@ class PointMassNetwork:
         for tq in self.torques:
             if not 0 <= tq.body < len(self.bodies):
                 raise InputError(f"torque {tq.name!r} must act on a body of the network")
+
+    def _check_values(self) -> None:
+        """Positive masses, finite states, segments between two anchors with positive
+        rest lengths and spring constants and non-negative damping."""
+        s = len(self.segments)
         if not np.all(self.masses > 0) or not np.all(np.isfinite(self.masses)):
             raise InputError(f"'masses' must all be > 0 [kg] (got min {self.masses.min()!r})")
         for name in ("positions", "velocities"):
             if not np.all(np.isfinite(getattr(self, name))):
                 raise InputError(f"'{name}' must be finite")
-        if s and (self.segments.min() < 0 or self.segments.max() >= n_anchor):
-            raise InputError(f"'segments' must index anchors 0..{n_anchor - 1}")
+        if s and (self.segments.min() < 0 or self.segments.max() >= self.n_anchors):
+            raise InputError(f"'segments' must index anchors 0..{self.n_anchors - 1}")
         if s and np.any(self.segments[:, 0] == self.segments[:, 1]):
             raise InputError("'segments' must join two different nodes")
         if not np.all(self.rest_lengths > 0):
@@ -326,13 +343,6 @@ class PointMassNetwork:
             raise InputError("'stiffness' must all be > 0 [N/m]")
         if not np.all(self.damping >= 0):
             raise InputError("'damping' must all be >= 0 [N s/m]")
-        if not self.node_names:
-            object.__setattr__(self, "node_names", tuple(f"node{i}" for i in range(n)))
-        object.__setattr__(self, "robots", tuple(self.robots))
-        check_robots(self)
-        object.__setattr__(
-            self, "chains", {k: _frozen(c, np.int64) for k, c in self.chains.items()}
-        )
 
     @property
     def n_nodes(self) -> int:

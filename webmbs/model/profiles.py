@@ -209,8 +209,3 @@ class LengthFunction:
         return _plain(
             (np.asarray(self.rate(tt + self.dt)) - self.rate(tt - self.dt)) / (2.0 * self.dt)
         )
-
-
-def _plain(value: np.ndarray) -> float | np.ndarray:
-    """A Python float for a 0-d result, the array otherwise."""
-    return float(value) if np.ndim(value) == 0 else value
