@@ -1,7 +1,6 @@
 """The frame terms of the Exudyn system: centrifugal, Coriolis and (Hill) linear gravity
-as constant sparse matrices of per-node ``ObjectGenericODE2`` objects, and point sources of
-inverse-square gravity (the Earth's centre; in co-rotating coordinates also the far source
-that stands for the origin's free fall, both moved once per step)."""
+as constant sparse matrices of per-node ``ObjectGenericODE2`` objects. Inverse-square
+gravity is in :mod:`webmbs.engine.gravity`."""
 
 from __future__ import annotations
 
@@ -10,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from webmbs.engine._exudyn import exu, items
-from webmbs.orbits.frames import CoRotatingFrame, OrbitalFrame
+from webmbs.orbits.frames import OrbitalFrame
 
 
 def sparse_matrix(triplets: list[list[float]], size: int) -> Any:
@@ -89,62 +88,3 @@ def add_frame_terms(
             )
         )
     return objects
-
-
-FAR_SOURCE_DISTANCE = 1e14  # [m]: see co_rotating_far_source
-
-
-def co_rotating_far_source(frame: CoRotatingFrame, earth: np.ndarray) -> tuple[list[float], float]:
-    """Position [m] and gravitational parameter [m^3/s^2] of a point source that acts as the
-    uniform field ``-a_O = -mu E / R0^3`` (the origin's free fall) when the Earth's centre
-    is at ``earth`` = E [m] (:meth:`~webmbs.orbits.frames.CoRotatingFrame.earth_position`).
-
-    The field is uniform, but Exudyn has no load that is uniform over many point masses and
-    can move with time at the cost of one call per step; a source ``D`` = 1e14 m away on the
-    far side of the origin, of strength ``n^2 R0 D^2``, pulls every node by ``m n^2 R0``
-    along ``-E / R0``, with a gradient ``n^2 R0 / D`` that is 1e-7 of the real tide and a
-    rounding of ``x - S`` (ulp 0.016 m at 1e14 m) that moves its magnitude by 3e-16.
-    Updated together with the Earth's position, the two cancel to the tidal field exactly
-    where the frozen Earth and frozen uniform term agree."""
-    far = -np.asarray(earth, dtype=float) / frame.radius * FAR_SOURCE_DISTANCE
-    return far.tolist(), frame.mean_motion**2 * frame.radius * FAR_SOURCE_DISTANCE**2
-
-
-def add_point_source(
-    mbs: Any, attracted: list[tuple[int, float]], position: list[float], mu: float
-) -> tuple[int, list[int]]:
-    """A ground point at ``position`` [m] pulling every (marker, mass) by inverse-square
-    gravity of parameter ``mu`` [m^3/s^2]; returns the ground object and the connectors."""
-    ground = mbs.AddObject(
-        items.ObjectGround(
-            referencePosition=position, visualization=items.VObjectGround(show=False)
-        )
-    )
-    ground_marker = mbs.AddMarker(items.MarkerBodyPosition(bodyNumber=ground))
-    connectors = [
-        mbs.AddObject(
-            items.ObjectConnectorGravity(
-                markerNumbers=[ground_marker, mk],
-                gravitationalConstant=mu,
-                mass0=1.0,
-                mass1=float(mass),
-                visualization=items.VObjectConnectorGravity(show=False),
-            )
-        )
-        for mk, mass in attracted
-    ]
-    return ground, connectors
-
-
-def co_rotation_hook(built: Any, frame: CoRotatingFrame, grounds: list[int]):
-    """The pre-step hook moving the Earth and the far source to where they are at the
-    step's midpoint (second order in the step for their motion, n - W ~ W about z)."""
-    mbs = built.mbs
-    earth, far = grounds
-
-    def hook(t: float) -> None:
-        centre = frame.earth_position(t + 0.5 * built.step_size)
-        mbs.SetObjectParameter(earth, "referencePosition", centre.tolist())
-        mbs.SetObjectParameter(far, "referencePosition", co_rotating_far_source(frame, centre)[0])
-
-    return hook
