@@ -204,8 +204,69 @@ from math import cos, sin
 '''
 
 
+#: Longest generated function [lines]; a longer one is printed as a chain of stages (see
+#: :func:`_print_function`).
+MAX_LINES = 50
+
+
+def _print_rows(printer, entries: list, rows: int, cols: int) -> str:
+    """A Python list literal: a flat list of a column, else a list of rows."""
+    text = [printer.doprint(e) for e in entries]
+    if cols == 1:
+        return "[" + ", ".join(text) + "]"
+    row_text = ["[" + ", ".join(text[r * cols : (r + 1) * cols]) + "]" for r in range(rows)]
+    return "[\n        " + ",\n        ".join(row_text) + ",\n    ]"
+
+
+def _print_body(name, params, unpack, temporaries, returned: str) -> str:
+    """``def name(params):`` unpacking, the temporaries and ``return <returned>``."""
+    printer = PythonCodePrinter({"fully_qualified_modules": False})
+    lines = [f"def {name}({', '.join(params)}):"]
+    lines += [f"    {line}" for line in unpack]
+    lines += [f"    {sym} = {printer.doprint(expr)}" for sym, expr in temporaries]
+    lines.append(f"    return {returned}")
+    return "\n".join(lines) + "\n"
+
+
+def _stages(replacements: list, first: int, last: int) -> list[list]:
+    """``replacements`` cut into consecutive stages: the last holds at most ``last``, the
+    others at most ``first`` and about equally many."""
+    n_last = min(len(replacements), last)
+    rest = len(replacements) - n_last
+    k = -(-rest // first)
+    bounds = [round(i * rest / k) for i in range(k + 1)] if k else [0]
+    stages = [replacements[bounds[i] : bounds[i + 1]] for i in range(k)]
+    return [*stages, replacements[rest:]]
+
+
+def _print_staged(name, params, unpack, replacements, outputs, returned: str) -> str:
+    """``name`` as a chain of helpers ``_<name>_<k>``, each computing a run of the ``cse``
+    temporaries and handing on those still needed (same expressions, same values)."""
+    tail = returned.count("\n") + 1
+    stages = _stages(replacements, MAX_LINES - len(unpack) - 3, MAX_LINES - len(unpack) - 1 - tail)
+    in_outputs = set().union(*(sp.sympify(e).free_symbols for e in outputs))
+    carried, defined = [], []
+    for i, stage in enumerate(stages):
+        defined += [sym for sym, _expr in stage]
+        used = set().union(in_outputs, *(e.free_symbols for st in stages[i + 1 :] for _s, e in st))
+        carried.append([sym for sym in defined if sym in used])
+    blocks, calls = [], []
+    for i, stage in enumerate(stages):
+        helper = f"_{name}_{i}"
+        inputs = [*params, *(str(s) for s in carried[i - 1])] if i else list(params)
+        out = returned if i == len(stages) - 1 else "(" + ", ".join(map(str, carried[i])) + ",)"
+        blocks.append(_print_body(helper, inputs, unpack, stage, out))
+        arguments = ", ".join(params) + (", *t" if i else "")
+        calls.append(f"{'return' if i == len(stages) - 1 else 't ='} {helper}({arguments})")
+    main = f"def {name}({', '.join(params)}):\n" + "".join(f"    {c}\n" for c in calls)
+    return "\n\n".join([*blocks, main])
+
+
 def _print_function(name: str, params: list[str], unpack: list[str], outputs: list) -> str:
-    """Python source of one function returning ``outputs`` (Matrices/lists) after ``cse``."""
+    """Python source of one function returning ``outputs`` (Matrices/lists) after ``cse``.
+
+    One longer than :data:`MAX_LINES` is printed by :func:`_print_staged` instead.
+    """
     flat = []
     shapes = []
     for out in outputs:
@@ -214,23 +275,16 @@ def _print_function(name: str, params: list[str], unpack: list[str], outputs: li
         flat.extend(list(mat))
     replacements, reduced = sp.cse(flat, symbols=sp.numbered_symbols("x"), optimizations="basic")
     printer = PythonCodePrinter({"fully_qualified_modules": False})
-    lines = [f"def {name}({', '.join(params)}):"]
-    lines += [f"    {line}" for line in unpack]
-    lines += [f"    {sym} = {printer.doprint(expr)}" for sym, expr in replacements]
     pieces = []
     pos = 0
     for rows, cols in shapes:
-        entries = [printer.doprint(e) for e in reduced[pos : pos + rows * cols]]
+        pieces.append(_print_rows(printer, reduced[pos : pos + rows * cols], rows, cols))
         pos += rows * cols
-        if cols == 1:
-            pieces.append("[" + ", ".join(entries) + "]")
-        else:
-            row_text = [
-                "[" + ", ".join(entries[r * cols : (r + 1) * cols]) + "]" for r in range(rows)
-            ]
-            pieces.append("[\n        " + ",\n        ".join(row_text) + ",\n    ]")
-    lines.append("    return (\n    " + ",\n    ".join(pieces) + ",\n    )")
-    return "\n".join(lines) + "\n"
+    returned = "(\n    " + ",\n    ".join(pieces) + ",\n    )"
+    whole = _print_body(name, params, unpack, replacements, returned)
+    if whole.count("\n") <= MAX_LINES:
+        return whole
+    return _print_staged(name, params, unpack, replacements, reduced, returned)
 
 
 def generate_source() -> str:

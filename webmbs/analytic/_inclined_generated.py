@@ -15,7 +15,7 @@ alpha)`` [m, rad, rad, rad, rad], ``qd`` their rates, ``M`` [kg], ``I`` [kg m^2]
 from math import cos, sin
 
 
-def local_ZY_terms(q, qd, M, I):
+def _local_ZY_terms_0(q, qd, M, I):
     R, theta, iota, psi, alpha = q
     Rdot, thetadot, iotadot, psidot, alphadot = qd
     x0 = M*R**2
@@ -44,6 +44,12 @@ def local_ZY_terms(q, qd, M, I):
     x23 = iotadot**2
     x24 = M*R
     x25 = 2*Rdot*x24
+    return (x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11, x12, x13, x14, x15, x16, x17, x18, x19, x20, x21, x22, x23, x24, x25,)
+
+
+def _local_ZY_terms_1(q, qd, M, I, x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11, x12, x13, x14, x15, x16, x17, x18, x19, x20, x21, x22, x23, x24, x25):
+    R, theta, iota, psi, alpha = q
+    Rdot, thetadot, iotadot, psidot, alphadot = qd
     x26 = x0*x8
     x27 = I*iotadot
     x28 = x13*(x20 + x21)
@@ -93,6 +99,11 @@ def local_ZY_terms(q, qd, M, I):
     )
 
 
+def local_ZY_terms(q, qd, M, I):
+    t = _local_ZY_terms_0(q, qd, M, I)
+    return _local_ZY_terms_1(q, qd, M, I, *t)
+
+
 def local_ZY_direction(q):
     R, theta, iota, psi, alpha = q
     x0 = cos(alpha)
@@ -126,7 +137,7 @@ def local_ZY_direction(q):
     )
 
 
-def local_YZ_terms(q, qd, M, I):
+def _local_YZ_terms_0(q, qd, M, I):
     R, theta, iota, psi, alpha = q
     Rdot, thetadot, iotadot, psidot, alphadot = qd
     x0 = M*R**2
@@ -162,6 +173,12 @@ def local_YZ_terms(q, qd, M, I):
     x30 = iotadot**2
     x31 = M*R
     x32 = 2*Rdot*x31
+    return (x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11, x12, x14, x15, x16, x17, x18, x19, x20, x21, x22, x23, x24, x25, x26, x27, x28, x29, x30, x31, x32,)
+
+
+def _local_YZ_terms_1(q, qd, M, I, x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11, x12, x14, x15, x16, x17, x18, x19, x20, x21, x22, x23, x24, x25, x26, x27, x28, x29, x30, x31, x32):
+    R, theta, iota, psi, alpha = q
+    Rdot, thetadot, iotadot, psidot, alphadot = qd
     x33 = x0*x7
     x34 = thetadot*x12
     x35 = iotadot*x24
@@ -209,6 +226,11 @@ def local_YZ_terms(q, qd, M, I):
     ],
     [x31*(thetadot**2 + x18*x30), I*alphadot*(x3*x38 + x40*x6 + x45) + I*iotadot*(x12*x51*x9 + x40*x58 - x60) - thetadot*x32 - x28*x34*x35 + x30*x33*x9 + x57*(x46*x47*x5 - x51 + x56), I*alphadot*(-x12*x25*x37 + x22*x61 + x22*x63 + x24*x49 + x25*x3*x39 - x62*x7) - iotadot*x18*x32 - thetadot*(I*(-x11*x35 + x12*x39*x6*x7 + x12*x5*x50*x9 - x60) + 2*x33*x36) - x57*(2*x1*x12*x39*x5*x9 - x12*x50*x8 - x22*x64 - x24*x65 - x59*(-x10 + x26)), I*(alphadot*(x3*x45 + x38 - x49*x67 + x68) - iotadot*x34*(x1*x11 + x21*x66 + x58) + psidot*(x16*x47 + x3*x56 + x5*x63 - x62 + x67*x69) - x16*x39**2 - x50*x55 - x59*x65), I*(-iotadot*x52*(-x11*x3 + x19*x5*x9) + psidot*(x5*x64 - x66*x69 + x68) - x38*x39 + x41*(x3*x49 - x3*x50 + x61 + x63) + x43*x50 - x49*x59)],
     )
+
+
+def local_YZ_terms(q, qd, M, I):
+    t = _local_YZ_terms_0(q, qd, M, I)
+    return _local_YZ_terms_1(q, qd, M, I, *t)
 
 
 def local_YZ_direction(q):
