@@ -135,7 +135,7 @@ def test_stalled_implicit_run_stops_within_bounded_wall_time(monkeypatch):
     clock = [0.0]
     monkeypatch.setattr(module._time, "perf_counter", lambda: clock[0])
     run = _FakeRun(max_cut_steps=2000)
-    guard = module.stall_guard(run, h=1.0)
+    guard = module.StallGuard(run, h=1.0)
     run.built.step_size = 1.0 / 1024  # Newton keeps failing, the step keeps being cut
     calls = 0
     while guard(float(calls)):
@@ -145,7 +145,7 @@ def test_stalled_implicit_run_stops_within_bounded_wall_time(monkeypatch):
     assert calls * 2.0 <= module.STALL_WALL_S  # a minute of wall time, not 2000 steps
     assert "'step'" in run.status and "max_cut_steps" in run.status
     healthy = _FakeRun(max_cut_steps=2000)
-    guard = module.stall_guard(healthy, h=1.0)
+    guard = module.StallGuard(healthy, h=1.0)
     healthy.built.step_size = 0.5  # cut once, converging: no stop however long it takes
     assert all(guard(float(k)) for k in range(200))
 

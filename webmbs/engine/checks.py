@@ -142,69 +142,82 @@ class RunState:
                 self.last_good = sample
 
 
-def stall_guard(run: RunState, h: float) -> Callable[[float], bool]:
-    """The implicit solver's step-cut guard, called with every step's start: False (the run
-    ends) once the last ``max_cut_steps`` steps, or the steps of the last ``STALL_WALL_S``
-    of wall time (at least ``STALL_MIN_STEPS``), averaged below h / ``CUT_STEP_RATIO``."""
-    recent = collections.deque(maxlen=run.solver.max_cut_steps)  # the last steps' sizes
-    recent_sum = [0.0]  # their sum, kept as it goes (no O(max_cut_steps) work per step)
-    window: collections.deque = collections.deque()  # (wall time, step size) of recent steps
-    window_sum = [0.0]
-    floor = h / CUT_STEP_RATIO
+class StallGuard:
+    """The implicit solver's step-cut guard, called with every step's start.
 
-    def guard(t: float) -> bool:
-        step = run.built.step_size
+    It returns False (and ends the run) once the last ``max_cut_steps`` steps, or the steps
+    of the last ``STALL_WALL_S`` of wall time (at least ``STALL_MIN_STEPS``), averaged below
+    h / ``CUT_STEP_RATIO``: Newton keeps failing and the step keeps being cut.
+    """
+
+    def __init__(self, run: RunState, h: float) -> None:
+        self.run = run
+        self.recent: collections.deque = collections.deque(maxlen=run.solver.max_cut_steps)
+        self.recent_sum = 0.0  # their sum, kept as it goes (no O(max_cut_steps) work a step)
+        self.window: collections.deque = collections.deque()  # (wall time, step size)
+        self.window_sum = 0.0
+        self.floor = h / CUT_STEP_RATIO
+
+    def __call__(self, t: float) -> bool:
+        step = self.run.built.step_size
+        recent, window = self.recent, self.window
         if len(recent) == recent.maxlen:
-            recent_sum[0] -= recent[0]  # the step the deque is about to drop
+            self.recent_sum -= recent[0]  # the step the deque is about to drop
         recent.append(step)
-        recent_sum[0] += step
+        self.recent_sum += step
         now = _time.perf_counter()
         window.append((now, step))
-        window_sum[0] += step
+        self.window_sum += step
         while window and now - window[0][0] > STALL_WALL_S:
-            window_sum[0] -= window.popleft()[1]
-        by_count = len(recent) == recent.maxlen and recent_sum[0] < len(recent) * floor
+            self.window_sum -= window.popleft()[1]
+        by_count = len(recent) == recent.maxlen and self.recent_sum < len(recent) * self.floor
         by_wall = (
             len(window) >= STALL_MIN_STEPS
             and now - window[0][0] > 0.5 * STALL_WALL_S
-            and window_sum[0] < len(window) * floor
+            and self.window_sum < len(window) * self.floor
         )
         if not (by_count or by_wall):
             return True
         n = len(recent) if by_count else len(window)
-        mean = (recent_sum[0] if by_count else window_sum[0]) / n
-        run.end(
-            f"stopped at t = {t:.6g} s: the implicit solver's last {n} steps averaged "
-            f"{mean:.3g} s, below h / {CUT_STEP_RATIO} = {floor:.3g} s: Newton keeps failing "
-            "and the step keeps being cut; the structure is collapsing or the step is too "
-            "large for it (give a smaller 'step', or method 'RK44'; max_cut_steps)"
-        )
+        self._stop(t, n, (self.recent_sum if by_count else self.window_sum) / n)
         return False
 
-    return guard
+    def _stop(self, t: float, n: int, mean: float) -> None:
+        self.run.end(
+            f"stopped at t = {t:.6g} s: the implicit solver's last {n} steps averaged "
+            f"{mean:.3g} s, below h / {CUT_STEP_RATIO} = {self.floor:.3g} s: Newton keeps "
+            "failing and the step keeps being cut; the structure is collapsing or the step is "
+            "too large for it (give a smaller 'step', or method 'RK44'; max_cut_steps)"
+        )
 
 
-def in_step_sampler(run: RunState, h: float, interval: float, end_time: float):
+class InStepSampler:
     """The implicit solver's sampler, called from the pre-step function with every step's
-    start: the step-cut guard, the samples (the state at the start of the first step at or
-    after each output time) and the checks between them; False ends the run."""
-    guard = stall_guard(run, h)
-    next_sample = [interval]
+    start ``t`` [s]: the step-cut guard (:class:`StallGuard`), the samples (the state at the
+    start of the first step at or after each output time, every ``interval`` [s]) and the
+    checks between them; False ends the run."""
 
-    def sampler(t: float) -> bool:
-        if not guard(t):
+    def __init__(self, run: RunState, h: float, interval: float, end_time: float) -> None:
+        self.run = run
+        self.h = h
+        self.interval = interval
+        self.end_time = end_time
+        self.guard = StallGuard(run, h)
+        self.next_sample = interval  # the next output time [s]
+
+    def __call__(self, t: float) -> bool:
+        if not self.guard(t):
             return False
+        h = self.h
         # half a step of slack: Exudyn's clock is a sum of steps and drifts from k h by
         # round-off (5e-9 s after 10 000 steps of 0.55 s)
-        if t > end_time - 0.5 * h:
+        if t > self.end_time - 0.5 * h:
             return True  # the end's sample, taken after the run
-        if t < next_sample[0] - 0.5 * h:
-            return run.check_due(t)
-        while next_sample[0] < t + 0.5 * h:
-            next_sample[0] += interval
-        return run.take_sample(t)
-
-    return sampler
+        if t < self.next_sample - 0.5 * h:
+            return self.run.check_due(t)
+        while self.next_sample < t + 0.5 * h:
+            self.next_sample += self.interval
+        return self.run.take_sample(t)
 
 
 def solver_failed(run: RunState, reason: str) -> None:
@@ -228,21 +241,24 @@ def solver_failed(run: RunState, reason: str) -> None:
         run.end(f"stopped at t = {t:.6g} s: {reason}")
 
 
-def explicit_watch(run: RunState, every: int) -> Callable[[float], bool]:
+class ExplicitWatch:
     """RK44's check between samples, called from the pre-step function with every step's
-    start: the state is read and checked every ``every`` steps, and whenever
-    ``CHECK_WALL_S`` of wall time has passed; False ends the run. It only reads the state,
-    so a run's results do not depend on it (splitting the SolveSteps chunks instead moved
-    an inertial run by 5e-7 m, Exudyn's clock being a sum of steps). It costs a Python
-    call a step (measured on the 10-segment demo tether, inertial: 6.0 -> 11.2 s with a
-    check every 16 steps), so only runs that need it have it."""
-    count = [0]
+    start ``t`` [s]: the state is read and checked every ``every`` steps, and whenever
+    ``CHECK_WALL_S`` of wall time has passed; False ends the run.
 
-    def watch(t: float) -> bool:
-        count[0] += 1
-        if count[0] < every:
-            return run.check_due(t)
-        count[0] = 0
-        return run.check_now(t)
+    It only reads the state, so a run's results do not depend on it (splitting the
+    SolveSteps chunks instead would move them: Exudyn's clock is a sum of steps). It costs
+    a Python call a step, so only runs that need it have it (``docs/design/engine.md``).
+    """
 
-    return watch
+    def __init__(self, run: RunState, every: int) -> None:
+        self.run = run
+        self.every = every
+        self.count = 0  # steps since the last check
+
+    def __call__(self, t: float) -> bool:
+        self.count += 1
+        if self.count < self.every:
+            return self.run.check_due(t)
+        self.count = 0
+        return self.run.check_now(t)

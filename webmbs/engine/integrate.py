@@ -24,16 +24,17 @@ from webmbs.engine.builder import BuiltSystem
 from webmbs.engine.callbacks import CallbackError
 from webmbs.engine.checks import (
     Breaker,
+    ExplicitWatch,
+    InStepSampler,
     Monitor,
     RunState,
-    explicit_watch,
-    in_step_sampler,
     solver_failed,
 )
 from webmbs.engine.cuts import cut_hook
 from webmbs.engine.recorder import Recorder, read_sample
 from webmbs.engine.sample_memory import check_sample_memory
 from webmbs.errors import SimulationError
+from webmbs.model.events import SegmentCut
 from webmbs.solver import SolverSettings
 
 
@@ -64,7 +65,7 @@ class Trajectory:
         body_masses: rigid-body masses [kg] at every sample, (nt, b) (only with drives).
         sample_wall_times: wall-clock time since the integration started at every sample
             [s], (nt,): where a long run's time went (a start-up transient, a slack phase).
-        sample_switches: the threads' active set (:mod:`webmbs.engine.slack`): threads
+        sample_switches: the threads' active set (:mod:`webmbs.engine.tension_law`): threads
             switched since the start, at every sample, (nt,); None without an active set.
         failure: the :class:`~webmbs.engine.callbacks.CallbackError` that stopped the
             run (a user law raised or returned NaN), or None.
@@ -91,6 +92,23 @@ class Trajectory:
     failure: BaseException | None = None
     interrupted: bool = False
 
+    @classmethod
+    def of_run(cls, run: RunState, engine: Any, steps: int) -> Trajectory:
+        """The trajectory of a finished ``run`` on Exudyn's solver ``engine`` after
+        ``steps`` steps (its counters give the Newton iterations and Jacobians)."""
+        return cls(
+            **run.recorder.series(),
+            steps=steps,
+            newton_iterations=int(getattr(engine.it, "newtonStepsCount", 0)),
+            jacobians=int(getattr(engine.it, "newtonJacobiCount", 0)),
+            wall_time=_time.perf_counter() - run.recorder.wall0,
+            status=run.status or "complete",
+            diverged=run.diverged,
+            cut_times=dict(run.cut_times),
+            failure=run.failure,
+            interrupted=(run.status or "").startswith("interrupted"),
+        )
+
 
 def _settings(
     solver: SolverSettings,
@@ -100,6 +118,22 @@ def _settings(
     varying_mass: bool = False,
     has_drives: bool = False,
 ) -> exu.SimulationSettings:
+    """Exudyn's settings for a run of ``n_steps`` steps to ``end_time`` [s] with ``solver``.
+
+    Args:
+        solver: the integrator settings.
+        end_time: the run's end [s], a whole number of steps.
+        n_steps: the steps of the run.
+        has_stator: the system has ``ObjectGenericODE2`` masses (motor stators, reel drums,
+            robots), whose mass Exudyn's per-body inversion would skip.
+        varying_mass: masses change between steps (length drives, robots): the mass
+            matrix is rebuilt.
+        has_drives: length drives: a Newton Jacobian at every step.
+
+    Returns:
+        The settings (no solution file, no sensors; ``docs/design/engine.md`` has the
+        measurements behind the Jacobian and sparse-solver choices).
+    """
     s = exu.SimulationSettings()
     ti = s.timeIntegration
     ti.startTime = 0.0
@@ -107,23 +141,11 @@ def _settings(
     ti.numberOfSteps = n_steps
     ti.verboseMode = 0
     ti.explicit.computeEndOfStepAccelerations = False
-    # per-body inversion skips the mass of ObjectGenericODE2 (the motor stator node)
     ti.explicit.computeMassMatrixInversePerBody = not has_stator
     ti.newton.useModifiedNewton = True
-    # length drives and robots change the masses between steps; Exudyn must rebuild its
-    # mass matrix
     ti.reuseConstantMassMatrix = not varying_mass
-    # a Jacobian at every step: with length drives, and when the
-    # solver asks for it (spinning webs, SolverSettings.jacobian_every_step). Exudyn's
-    # residual recomputes the mass matrix, so a stale Jacobian only slows Newton down; but
-    # measured (issue 7): on the taut 401-node web, one spin, a Jacobian kept from the step
-    # before diverged on every step, and per step cut Newton iterations 2070 -> 526,
-    # Jacobians 736 -> 400 and the CPU time 2.9 -> 1.6 s, results equal to 2e-8. The
-    # 5-segment deployment keeps it: without, 206 instead of 10006 Jacobians, but 40 % more
-    # iterations and no faster (its cost is the drive's pre-step)
-    # Robots no longer force it: co-rotating (no jacobian_every_step), the 10 x 10 web with
-    # four robots, half a spin: 445 -> 46 Jacobians, 0.70 -> 0.45 s, end positions 1.23e-4 m
-    # from RK44 either way
+    # a stale Jacobian only slows Newton down (the residual recomputes the mass matrix),
+    # but a spinning web's diverges at every step
     ti.newton.modifiedNewtonJacUpdatePerStep = has_drives or solver.jacobian_every_step
     ti.newton.relativeTolerance = solver.newton_relative_tolerance
     ti.newton.absoluteTolerance = solver.newton_absolute_tolerance
@@ -131,12 +153,8 @@ def _settings(
     ti.generalizedAlpha.computeInitialAccelerations = True
     s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     # the Jacobian's sparsity pattern is fixed for a run (the active set zeroes threads'
-    # coefficients instead of removing them, webmbs.engine.slack; robots' objects sit on
-    # threads' own node pairs; a cut changes the number of nonzeros, which makes Exudyn
-    # analyse it again), so Eigen's SparseLU analyses it once instead of at every
-    # factorisation (measured, issue 7, bit for bit the same results: the taut 401-node
-    # web, one spin, 1.33-1.39 -> 1.14-1.31 s; 10 steps of the 10 001-node web 24.6-26.2 ->
-    # 23.2-24.1 s; the 4-robot web within its noise)
+    # coefficients instead of removing them; a cut changes the number of nonzeros, which
+    # makes Exudyn analyse it again), so SparseLU analyses it once
     s.linearSolver.reuseAnalyzedPattern = True
     s.solution.file.write = False
     s.solution.sensors.active = False
@@ -148,43 +166,79 @@ def _settings(
     return s
 
 
-def _install_pre_step(
-    run: RunState, cuts, step: float, sampler: Callable[[float], bool] | None
-) -> None:
-    """One Exudyn pre-step function running the sampler (implicit runs), the hooks (motor
-    holds, length drives, robots, co-rotation) and the cut checks, with the time at the
-    start of the step (Exudyn passes the end); none when nothing needs it. A hook that
-    returns a sentence, a sampler that returns False, a user callback that fails or a
-    KeyboardInterrupt stops the run before the step. The cuts' times go into
-    ``run.cut_times``."""
-    built = run.built
-    holds = list(built.pre_step_hooks)
-    hooks = {"cuts": cut_hook(built, cuts, step, run.cut_times) if cuts else None}
-    if not holds and hooks["cuts"] is None and sampler is None:
-        return
-    start_of_step = exu.ConfigurationType.StartOfStep
+def _run_settings(
+    built: BuiltSystem, solver: SolverSettings, end_time: float, n_steps: int
+) -> exu.SimulationSettings:
+    """:func:`_settings` for ``built``, with the active set's step repetition."""
+    settings = _settings(
+        solver,
+        end_time,
+        n_steps,
+        # motor stators, reel drums and robots are ObjectGenericODE2 masses
+        any(n is not None for n in built.stator_nodes)
+        or any(rt.reel_node is not None for rt in built.drives)
+        or bool(built.robots),
+        # length drives move node masses between steps, robots move along segments
+        varying_mass=bool(built.drives) or bool(built.robots),
+        has_drives=bool(built.drives),
+    )
+    if built.active_set is not None:
+        # repeat a step whenever a thread switched (webmbs.engine.tension_law)
+        settings.timeIntegration.discontinuous.iterationTolerance = 0.5
+        settings.timeIntegration.discontinuous.maxIterations = solver.switch_iterations
+    return settings
 
-    def steps(t: float) -> bool:
-        if sampler is not None and not sampler(t):
+
+class PreStep:
+    """The one Exudyn pre-step function of a run.
+
+    It runs, with the time at the start of the step (Exudyn passes the end), the sampler
+    (implicit runs) or RK44's watch, the hooks (motor holds, length drives, robots,
+    co-rotation) and the cut checks (their times go into ``run.cut_times``). A hook that
+    returns a sentence, a sampler that returns False, a user callback that fails or a
+    KeyboardInterrupt stops the run before the step.
+    """
+
+    def __init__(
+        self, run: RunState, cuts: Any, step: float, sampler: Callable[[float], bool] | None
+    ) -> None:
+        self.run = run
+        self.built = run.built
+        self.holds = list(run.built.pre_step_hooks)
+        self.cuts = cut_hook(run.built, cuts, step, run.cut_times) if cuts else None
+        self.sampler = sampler
+        self.start_of_step = exu.ConfigurationType.StartOfStep
+
+    def install(self) -> None:
+        """Give Exudyn the pre-step function; none when nothing needs it."""
+        if not self.holds and self.cuts is None and self.sampler is None:
+            return
+        self.built.mbs.SetPreStepUserFunction(self.pre_step)
+
+    def steps(self, t: float) -> bool:
+        """Everything due at the start ``t`` [s] of a step; False stops the run."""
+        if self.sampler is not None and not self.sampler(t):
             return False
-        for hold in holds:
+        for hold in self.holds:
             reason = hold(t)
             if reason:
-                run.keep_current(t)
-                run.end(f"stopped at t = {t:.6g} s: {reason}")
+                self.run.keep_current(t)
+                self.run.end(f"stopped at t = {t:.6g} s: {reason}")
                 return False
-        if hooks["cuts"] is not None and hooks["cuts"](t):
-            hooks["cuts"] = None
-            if not holds and sampler is None:
-                built.mbs.SetPreStepUserFunction(0)
+        if self.cuts is not None and self.cuts(t):
+            self.cuts = None
+            if not self.holds and self.sampler is None:
+                self.built.mbs.SetPreStepUserFunction(0)
         return True
 
-    def pre_step(mbs_, t_end: float) -> bool:
+    def pre_step(self, mbs_: Any, t_end: float) -> bool:
+        """Exudyn's pre-step function: True lets the step go ahead."""
+        run = self.run
         # the step's start from Exudyn: after a rejected step it retries a shorter one
-        t = mbs_.systemData.GetTime(start_of_step)
-        built.step_size = t_end - t
+        t = mbs_.systemData.GetTime(self.start_of_step)
+        self.built.step_size = t_end - t
         try:
-            return steps(t)
+            return self.steps(t)
         except CallbackError as exc:
             run.keep_current(t)
             run.end(f"stopped at t = {t:.6g} s: {exc}", failure=exc)
@@ -195,8 +249,6 @@ def _install_pre_step(
             failure = CallbackError("webmbs's pre-step hooks", t, exc)
             run.end(f"stopped at t = {t:.6g} s: {failure}", failure=failure)
         return False
-
-    built.mbs.SetPreStepUserFunction(pre_step)
 
 
 def _solve(engine: Any, run: RunState, settings: Any, to_step: int, h: float) -> tuple[bool, str]:
@@ -217,7 +269,7 @@ def _explicit_loop(
     engine: Any, run: RunState, settings: Any, n_steps: int, per_chunk: int, h: float
 ):
     """RK44: one SolveSteps chunk to every output time (checked between them by
-    :func:`~webmbs.engine.checks.explicit_watch`). Returns the steps taken."""
+    :class:`~webmbs.engine.checks.ExplicitWatch`). Returns the steps taken."""
     steps = 0
     # the chunks end at whole multiples of the output interval, and the last at n_steps,
     # whatever steps Exudyn took in each (its clock is a sum of steps, and a chunk may take
@@ -258,7 +310,7 @@ def integrate(
     solver: SolverSettings,
     duration: float,
     monitor: Monitor | None = None,
-    cuts=(),
+    cuts: tuple[SegmentCut, ...] = (),
     breaker: Breaker | None = None,
     watch: int = 0,
 ) -> Trajectory:
@@ -270,8 +322,22 @@ def integrate(
     caller knows), so a blow-up between samples far apart stops the run with the last
     good state kept. Without it an RK44 run has no Python in its time loop. A user
     law that fails stops the run (``Trajectory.failure``); so does a KeyboardInterrupt
-    (status ``"interrupted at t = ..."``). If the very first sample fails, raises
-    :class:`~webmbs.errors.SimulationError` with nothing computed.
+    (status ``"interrupted at t = ..."``).
+
+    Args:
+        built: the assembled system (:func:`webmbs.engine.build`).
+        solver: the integrator settings.
+        duration: the run's length [s], rounded up to a whole number of steps.
+        monitor: the checks at every sample and between samples.
+        cuts: the segment cuts of the run.
+        breaker: the segments that break at a sample.
+        watch: RK44: steps between the checks between samples (0: none).
+
+    Returns:
+        The sampled states and why the run ended.
+
+    Raises:
+        SimulationError: the very first sample failed (nothing computed).
     """
     h = solver.step
     per_chunk = solver.steps_per_output
@@ -279,25 +345,33 @@ def integrate(
     end_time = n_steps * h
     interval = per_chunk * h  # between samples [s]
     check_sample_memory(-(-n_steps // per_chunk) + 1, built.network.n_nodes, interval)
-    settings = _settings(
-        solver,
-        end_time,
-        n_steps,
-        # motor stators, reel drums and robots are ObjectGenericODE2 masses
-        any(n is not None for n in built.stator_nodes)
-        or any(rt.reel_node is not None for rt in built.drives)
-        or bool(built.robots),
-        # length drives move node masses between steps, robots move along segments
-        varying_mass=bool(built.drives) or bool(built.robots),
-        has_drives=bool(built.drives),
-    )
+    settings = _run_settings(built, solver, end_time, n_steps)
     built.step_size = h
-    mbs = built.mbs
     if built.active_set is not None:
-        # repeat a step whenever a thread switched (webmbs.engine.slack)
-        settings.timeIntegration.discontinuous.iterationTolerance = 0.5
-        settings.timeIntegration.discontinuous.maxIterations = solver.switch_iterations
-        mbs.SetPostNewtonUserFunction(built.active_set)
+        built.mbs.SetPostNewtonUserFunction(built.active_set)
+    run = _start(built, solver, monitor, breaker)
+    # the implicit solver samples inside one SolveSteps call, from the pre-step function
+    # (every call costs a fresh Jacobian); RK44 keeps one chunk per sample
+    in_step = solver.method != "RK44"
+    sampler = InStepSampler(run, h, interval, end_time) if in_step else None
+    if not in_step and watch > 0:
+        sampler = ExplicitWatch(run, watch)
+    PreStep(run, cuts, h, sampler).install()
+    engine = exu.MainSolverExplicit() if not in_step else exu.MainSolverImplicitSecondOrder()
+    steps = _run(engine, run, settings, n_steps, per_chunk, h, in_step)
+    last = run.recorder.last_time
+    if run.status is None and abs(last - end_time) > 0.5 * h:  # never "complete" short of it
+        run.end(
+            f"stopped at t = {last:.6g} s: the solver ended {end_time - last:.6g} s before the "
+            f"run's end ({end_time:.6g} s)"
+        )
+    return Trajectory.of_run(run, engine, steps)
+
+
+def _start(
+    built: BuiltSystem, solver: SolverSettings, monitor: Monitor | None, breaker: Breaker | None
+) -> RunState:
+    """The run's state with its first sample (t = 0) stored as the last good state."""
     run = RunState(built, solver, monitor, breaker, Recorder(built))
     try:
         first = read_sample(built, 0.0)
@@ -305,20 +379,15 @@ def integrate(
         raise SimulationError(f"simulation stopped at t = 0 s: {exc}") from exc.cause
     run.recorder.store(first)
     run.last_good = first
+    return run
 
-    # The implicit solver samples inside one SolveSteps call, from the pre-step function:
-    # Exudyn takes a fresh Jacobian at the start of every SolveSteps call, so chunks of one
-    # output interval each cost a Jacobian that modified Newton would otherwise keep
-    # (measured, issue 7: co-rotating 401-node web, one spin of 400 steps, 100 -> 1
-    # Jacobians, 0.72 -> 0.30 s). RK44 has no Jacobian and keeps its chunks (no Python call
-    # per step). A sample is the state at the start of the first step at or after its
-    # output time (the same grid, unless Newton halved a step).
-    in_step = solver.method != "RK44"
-    sampler = in_step_sampler(run, h, interval, end_time) if in_step else None
-    if not in_step and watch > 0:
-        sampler = explicit_watch(run, watch)
-    _install_pre_step(run, cuts, h, sampler)
-    engine = exu.MainSolverExplicit() if not in_step else exu.MainSolverImplicitSecondOrder()
+
+def _run(
+    engine: Any, run: RunState, settings: Any, n_steps: int, per_chunk: int, h: float, in_step: bool
+) -> int:
+    """Initialise ``engine``, run its time loop (``in_step``: the implicit one) and
+    finalise it, with Exudyn's console output captured; returns the steps taken."""
+    mbs = run.built.mbs
     log = io.StringIO()
     with contextlib.redirect_stdout(log):
         engine.InitializeSolver(mbs, settings)
@@ -332,21 +401,4 @@ def integrate(
             run.end(f"interrupted at t = {run.recorder.last_time:.6g} s")
         with contextlib.suppress(Exception):
             engine.FinalizeSolver(mbs, settings)
-    last = run.recorder.last_time
-    if run.status is None and abs(last - end_time) > 0.5 * h:  # never "complete" short of it
-        run.end(
-            f"stopped at t = {last:.6g} s: the solver ended {end_time - last:.6g} s before the "
-            f"run's end ({end_time:.6g} s)"
-        )
-    return Trajectory(
-        **run.recorder.series(),
-        steps=steps,
-        newton_iterations=int(getattr(engine.it, "newtonStepsCount", 0)),
-        jacobians=int(getattr(engine.it, "newtonJacobiCount", 0)),
-        wall_time=_time.perf_counter() - run.recorder.wall0,
-        status=run.status or "complete",
-        diverged=run.diverged,
-        cut_times=dict(run.cut_times),
-        failure=run.failure,
-        interrupted=(run.status or "").startswith("interrupted"),
-    )
+    return steps
