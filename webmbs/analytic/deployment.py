@@ -37,7 +37,12 @@ import numpy as np
 
 from webmbs import validators
 from webmbs.analytic._common import real_array, time_grid
-from webmbs.analytic.libration import angles_results_or_raise, solve_angles
+from webmbs.analytic.libration import (
+    angles_results_or_raise,
+    check_margin,
+    initial_angles,
+    solve_angles,
+)
 from webmbs.errors import InputError
 from webmbs.model.profiles import (  # noqa: F401  (re-exported: the reference's profiles)
     ConstantRate,
@@ -144,20 +149,11 @@ def integrate_deployment(
     :class:`~webmbs.analytic.libration.SingularityError` near ``|alpha| = 90°``.
     """
     n = validators.positive("n", n, "rad/s")
-    y0 = np.array(
-        [
-            validators.real("psi0", psi0, "rad"),
-            validators.real("alpha0", alpha0, "rad"),
-            validators.real("psidot0", psidot0, "rad/s"),
-            validators.real("alphadot0", alphadot0, "rad/s"),
-        ]
-    )
+    y0 = initial_angles(psi0, alpha0, psidot0, alphadot0)
     t = time_grid("t_eval", t_eval)
     mass = validators.positive("mass", mass, "kg")
     rtol = validators.positive("rtol", rtol)
-    margin = validators.in_range(
-        "singularity_margin", singularity_margin, 0.0, 1.0, low_open=True, high_open=True
-    )
+    margin = check_margin(singularity_margin)
     profile = _profile(length, c, length0, n, float(t[0]))
     lengths = real_array("length", profile.length(t), "m")
     if np.any(lengths <= 0.0):
@@ -168,12 +164,29 @@ def integrate_deployment(
         raise InputError(f"'alpha0' must keep cos(alpha0) > {margin!r} (got {y0[1]!r} rad)")
 
     sol = solve_angles(deployment_rhs, t, y0, n, rtol, (n, profile), 1, margin)
+    metadata = {
+        "model": "variable-length dumbbell, linear gravity gradient, circular orbit (ZY)",
+        "n": n,
+        "mass": mass,
+        "length_profile": repr(profile),
+        "integrator": "scipy solve_ivp DOP853",
+        "rtol": rtol,
+        "singularity_margin": margin,
+    }
+    entries = _deployment_entries(sol, profile, n, mass)
+    return angles_results_or_raise(sol, entries, metadata, "deployment", "ZY", "alpha", margin)
+
+
+def _deployment_entries(
+    sol: Any, profile: LengthProfile, n: float, mass: float
+) -> dict[str, tuple[np.ndarray, str, str, tuple[str, ...]]]:
+    """The labelled series of :func:`integrate_deployment` from the solution ``sol``."""
     psi, alpha, psidot, alphadot = sol.y
     lv = np.asarray(profile.length(sol.t), dtype=float)
     ldot = np.asarray(profile.rate(sol.t), dtype=float)
     lddot = np.asarray(profile.acceleration(sol.t), dtype=float)
     ca2 = np.cos(alpha) ** 2
-    entries = {
+    return {
         "psi": (psi, "rad", "in-plane angle from the local vertical (ZY)", ("time",)),
         "alpha": (alpha, "rad", "out-of-plane angle (ZY)", ("time",)),
         "psidot": (psidot, "rad/s", "rate of psi relative to LVLH", ("time",)),
@@ -200,16 +213,6 @@ def integrate_deployment(
             ("time",),
         ),
     }
-    metadata = {
-        "model": "variable-length dumbbell, linear gravity gradient, circular orbit (ZY)",
-        "n": n,
-        "mass": mass,
-        "length_profile": repr(profile),
-        "integrator": "scipy solve_ivp DOP853",
-        "rtol": rtol,
-        "singularity_margin": margin,
-    }
-    return angles_results_or_raise(sol, entries, metadata, "deployment", "ZY", "alpha", margin)
 
 
 def _profile(

@@ -372,6 +372,25 @@ def angles_results_or_raise(
     return results_or_raise(sol, entries, metadata, what)
 
 
+def initial_angles(psi0: float, alpha0: float, psidot0: float, alphadot0: float) -> np.ndarray:
+    """The validated initial state ``(psi, alpha, psidot, alphadot)`` [rad, rad, rad/s, rad/s]."""
+    return np.array(
+        [
+            validators.real("psi0", psi0, "rad"),
+            validators.real("alpha0", alpha0, "rad"),
+            validators.real("psidot0", psidot0, "rad/s"),
+            validators.real("alphadot0", alphadot0, "rad/s"),
+        ]
+    )
+
+
+def check_margin(singularity_margin: float) -> float:
+    """``singularity_margin`` in (0, 1): the smallest cosine of the singular angle allowed."""
+    return validators.in_range(
+        "singularity_margin", singularity_margin, 0.0, 1.0, low_open=True, high_open=True
+    )
+
+
 def integrate_libration(
     n: float,
     psi0: float,
@@ -397,19 +416,10 @@ def integrate_libration(
     """
     n = validators.positive("n", n, "rad/s")
     sequence = validators.one_of("sequence", sequence, SEQUENCES)
-    y0 = np.array(
-        [
-            validators.real("psi0", psi0, "rad"),
-            validators.real("alpha0", alpha0, "rad"),
-            validators.real("psidot0", psidot0, "rad/s"),
-            validators.real("alphadot0", alphadot0, "rad/s"),
-        ]
-    )
+    y0 = initial_angles(psi0, alpha0, psidot0, alphadot0)
     t = time_grid("t_eval", t_eval)
     rtol = validators.positive("rtol", rtol)
-    margin = validators.in_range(
-        "singularity_margin", singularity_margin, 0.0, 1.0, low_open=True, high_open=True
-    )
+    margin = check_margin(singularity_margin)
     singular_index = 0 if sequence == "YZ" else 1
     singular_name = "psi" if sequence == "YZ" else "alpha"
     if math.cos(y0[singular_index]) <= margin:
@@ -419,8 +429,32 @@ def integrate_libration(
         )
 
     sol = solve_angles(libration_rhs, t, y0, n, rtol, (n, sequence), singular_index, margin)
-    psi, alpha, psidot, alphadot = sol.y
-    entries = {
+    metadata = {
+        "model": "rigid dumbbell 3-D libration, linear gravity gradient, circular orbit",
+        "n": n,
+        "sequence": sequence,
+        "integrator": "scipy solve_ivp DOP853",
+        "rtol": rtol,
+        "singularity_margin": margin,
+    }
+    return angles_results_or_raise(
+        sol,
+        _libration_entries(sol.y, n, sequence),
+        metadata,
+        "libration",
+        sequence,
+        singular_name,
+        margin,
+        "; integrate in the other sequence",
+    )
+
+
+def _libration_entries(
+    y: np.ndarray, n: float, sequence: str
+) -> dict[str, tuple[np.ndarray, str, str, tuple[str, ...]]]:
+    """The labelled series of :func:`integrate_libration` from the state history ``y``."""
+    psi, alpha, psidot, alphadot = y
+    return {
         "psi": (psi, "rad", f"in-plane angle ({sequence} sequence)", ("time",)),
         "alpha": (alpha, "rad", f"out-of-plane angle ({sequence} sequence)", ("time",)),
         "psidot": (psidot, "rad/s", "rate of psi relative to LVLH", ("time",)),
@@ -438,21 +472,3 @@ def integrate_libration(
             ("time", "xyz"),
         ),
     }
-    metadata = {
-        "model": "rigid dumbbell 3-D libration, linear gravity gradient, circular orbit",
-        "n": n,
-        "sequence": sequence,
-        "integrator": "scipy solve_ivp DOP853",
-        "rtol": rtol,
-        "singularity_margin": margin,
-    }
-    return angles_results_or_raise(
-        sol,
-        entries,
-        metadata,
-        "libration",
-        sequence,
-        singular_name,
-        margin,
-        "; integrate in the other sequence",
-    )
