@@ -146,30 +146,54 @@ def square_web(
         "divisions", n, lambda k: v.model_bytes(5 * (k + 1) ** 2), "a square web that fine"
     )
     h = _cell("side", side, n)
-    if hub_size is None:
-        k = n % 2
-    else:
-        size = v.positive("hub_size", hub_size, "m")
-        k = round(size / h)
-        if abs(k * h - size) > 1e-9 * side or k < 1 or k > n or (n - k) % 2:
-            raise InputError(
-                f"'hub_size' must be a whole number (1 to {n}) of grid spacings {h!r} [m] with "
-                f"the parity of 'divisions' {n}, so the hub square is centred (got {size!r})"
-            )
+    k = _hub_spacings(n, h, side, hub_size)
     lo, hi = (n - k) // 2, (n + k) // 2  # grid lines bounding the hub square
-
-    def removed(r: int, c: int) -> bool:
-        return lo < r < hi and lo < c < hi
-
     net = _Net()
-    index: dict[tuple[int, int], int] = {}
-    for r in range(n + 1):
-        for c in range(n + 1):
-            if not removed(r, c):
-                index[r, c] = net.node(-side / 2 + c * h, -side / 2 + r * h, f"r{r}c{c}")
+    index = _grid(net, n, side, h, lo, hi)
     corners = [index[0, 0], index[0, n], index[n, n], index[n, 0]]
     for number, node in enumerate(corners):
         net.names[node] = f"corner {number}"
+    _grid_threads(net, index, n, lo, hi, diagonals)
+    hub = _square_hub(net, index, n, k, lo, hi)
+    if radials:
+        edge = [node for (r, c), node in index.items() if r in (0, n) or c in (0, n)]
+        net.spokes(hub, edge, "radial")
+    if corner_tethers:
+        net.spokes(hub, corners, "tie")
+    return net.mesh(material, thread_diameter, tie_diameter, corners, hub)
+
+
+def _hub_spacings(n: int, h: float, side: float, hub_size: float | None) -> int:
+    """The hub square's side in grid spacings ``h`` [m]: 0 (the centre node is the hub) or 1
+    by the parity of ``n`` without ``hub_size`` [m], else ``hub_size / h``, checked."""
+    if hub_size is None:
+        return n % 2
+    size = v.positive("hub_size", hub_size, "m")
+    k = round(size / h)
+    if abs(k * h - size) > 1e-9 * side or k < 1 or k > n or (n - k) % 2:
+        raise InputError(
+            f"'hub_size' must be a whole number (1 to {n}) of grid spacings {h!r} [m] with "
+            f"the parity of 'divisions' {n}, so the hub square is centred (got {size!r})"
+        )
+    return k
+
+
+def _grid(net: _Net, n: int, side: float, h: float, lo: int, hi: int) -> dict[tuple[int, int], int]:
+    """Add the grid nodes outside the hub square (grid lines ``lo`` to ``hi``), row by row;
+    return their indices by (row, column)."""
+    index: dict[tuple[int, int], int] = {}
+    for r in range(n + 1):
+        for c in range(n + 1):
+            if not (lo < r < hi and lo < c < hi):
+                index[r, c] = net.node(-side / 2 + c * h, -side / 2 + r * h, f"r{r}c{c}")
+    return index
+
+
+def _grid_threads(
+    net: _Net, index: dict[tuple[int, int], int], n: int, lo: int, hi: int, diagonals: bool
+) -> None:
+    """Join grid neighbours ("mesh"), and add the cells outside the hub square with, if
+    ``diagonals``, both their diagonals."""
     for (r, c), node in index.items():
         for other in ((r, c + 1), (r + 1, c)):
             if other in index:
@@ -184,23 +208,25 @@ def square_web(
             if diagonals:
                 net.join(quad[0], quad[2], "diagonal")
                 net.join(quad[1], quad[3], "diagonal")
+
+
+def _square_hub(
+    net: _Net, index: dict[tuple[int, int], int], n: int, k: int, lo: int, hi: int
+) -> int:
+    """The hub node: the centre grid node (``k == 0``), or a new node at the origin tied to
+    the ring of grid nodes round the hub square, its area fanned into triangles."""
     if k == 0:
         hub = index[n // 2, n // 2]
         net.names[hub] = "hub"
-    else:
-        hub = net.node(0.0, 0.0, "hub")
-        ring = [(lo, c) for c in range(lo, hi)] + [(r, hi) for r in range(lo, hi)]
-        ring += [(hi, c) for c in range(hi, lo, -1)] + [(r, lo) for r in range(hi, lo, -1)]
-        ring_nodes = [index[rc] for rc in ring]
-        net.spokes(hub, ring_nodes, "tie")
-        following = ring_nodes[1:] + ring_nodes[:1]
-        net.cells += [(hub, a, b) for a, b in zip(ring_nodes, following, strict=True)]
-    if radials:
-        edge = [node for (r, c), node in index.items() if r in (0, n) or c in (0, n)]
-        net.spokes(hub, edge, "radial")
-    if corner_tethers:
-        net.spokes(hub, corners, "tie")
-    return net.mesh(material, thread_diameter, tie_diameter, corners, hub)
+        return hub
+    hub = net.node(0.0, 0.0, "hub")
+    ring = [(lo, c) for c in range(lo, hi)] + [(r, hi) for r in range(lo, hi)]
+    ring += [(hi, c) for c in range(hi, lo, -1)] + [(r, lo) for r in range(hi, lo, -1)]
+    ring_nodes = [index[rc] for rc in ring]
+    net.spokes(hub, ring_nodes, "tie")
+    following = ring_nodes[1:] + ring_nodes[:1]
+    net.cells += [(hub, a, b) for a, b in zip(ring_nodes, following, strict=True)]
+    return hub
 
 
 def triangular_web(
@@ -227,9 +253,25 @@ def triangular_web(
         "divisions", n, lambda k: v.model_bytes(2 * (k + 1) * (k + 2)), "a triangular web that fine"
     )
     _cell("side", side, n)
+    net = _Net()
+    index = _triangle_lattice(net, side, n)
+    corners = [index[0, 0], index[n, 0], index[0, n]]
+    for number, node in enumerate(corners):
+        net.names[node] = f"corner {number}"
+    hub = _triangle_hub(net, index, n)
+    if radials:
+        edge = [node for (i, j), node in index.items() if i == 0 or j == 0 or i + j == n]
+        net.spokes(hub, edge, "radial")
+    if corner_tethers:
+        net.spokes(hub, corners, "tie")
+    return net.mesh(material, thread_diameter, tie_diameter, corners, hub)
+
+
+def _triangle_lattice(net: _Net, side: float, n: int) -> dict[tuple[int, int], int]:
+    """Add the lattice nodes of the triangle of ``side`` [m] (corner 0 on +y, centroid at
+    the origin) and the threads of its ``n``^2 small triangles; return the nodes by (i, j)."""
     radius = side / math.sqrt(3.0)
     a, b, c = (radius * np.array([math.cos(t), math.sin(t)]) for t in np.radians([90, 210, 330]))
-    net = _Net()
     index: dict[tuple[int, int], int] = {}
     for i in range(n + 1):
         for j in range(n + 1 - i):
@@ -241,35 +283,34 @@ def triangular_web(
                 net.join(node, index[other], "mesh")
         if (i + 1, j) in index and (i, j + 1) in index:
             net.join(index[i + 1, j], index[i, j + 1], "mesh")
+    return index
+
+
+def _triangle_hub(net: _Net, index: dict[tuple[int, int], int], n: int) -> int:
+    """The hub node at the centroid (a lattice node when 3 divides ``n``, else a new node
+    tied to the small triangle round it), and the cells: the small triangles, the hub's
+    fanned."""
     up = [(index[i, j], index[i + 1, j], index[i, j + 1]) for (i, j) in index if i + j < n]
     down = [
         (index[i + 1, j], index[i + 1, j + 1], index[i, j + 1]) for (i, j) in index if i + j < n - 1
     ]
-    corners = [index[0, 0], index[n, 0], index[0, n]]
-    for number, node in enumerate(corners):
-        net.names[node] = f"corner {number}"
     q = n // 3
     if n % 3 == 0:
         hub = index[q, q]
         net.positions[hub] = (0.0, 0.0, 0.0)  # the centroid, without round-off
         net.names[hub] = "hub"
         net.cells = up + down
+        return hub
+    # the small triangle whose centroid is the web's: up from (q, q), or down
+    if n % 3 == 1:
+        centre = (index[q, q], index[q + 1, q], index[q, q + 1])
     else:
-        # the small triangle whose centroid is the web's: up from (q, q), or down
-        if n % 3 == 1:
-            centre = (index[q, q], index[q + 1, q], index[q, q + 1])
-        else:
-            centre = (index[q + 1, q], index[q + 1, q + 1], index[q, q + 1])
-        hub = net.node(0.0, 0.0, "hub")
-        net.spokes(hub, centre, "tie")
-        fan = [(hub, centre[m], centre[(m + 1) % 3]) for m in range(3)]
-        net.cells = [cell for cell in up + down if cell != centre] + fan
-    if radials:
-        edge = [node for (i, j), node in index.items() if i == 0 or j == 0 or i + j == n]
-        net.spokes(hub, edge, "radial")
-    if corner_tethers:
-        net.spokes(hub, corners, "tie")
-    return net.mesh(material, thread_diameter, tie_diameter, corners, hub)
+        centre = (index[q + 1, q], index[q + 1, q + 1], index[q, q + 1])
+    hub = net.node(0.0, 0.0, "hub")
+    net.spokes(hub, centre, "tie")
+    fan = [(hub, centre[m], centre[(m + 1) % 3]) for m in range(3)]
+    net.cells = [cell for cell in up + down if cell != centre] + fan
+    return hub
 
 
 def _per_thread(name: str, value: Any, s: int, unit: str) -> np.ndarray:
@@ -313,38 +354,10 @@ def web_from_graph(
         pos = np.column_stack([pos, np.zeros(len(pos))])
     pairs = _thread_pairs(threads)
     s = len(pairs)
-    if (thread_diameter is None) == (thread_area is None):
-        raise InputError(
-            "give exactly one of 'thread_diameter' [m] or 'thread_area' [m^2] "
-            f"(got thread_diameter={thread_diameter!r}, thread_area={thread_area!r})"
-        )
-    if thread_diameter is not None:
-        d = _per_thread("thread_diameter", thread_diameter, s, "m")
-        if (d <= 0).any():
-            raise InputError(f"'thread_diameter' must be > 0 [m] (got {float(d.min())!r})")
-        with np.errstate(over="ignore", under="ignore"):  # refused below, by name
-            area = math.pi / 4.0 * d**2
-        if not np.all((area > 0.0) & np.isfinite(area)):
-            raise InputError(
-                "'thread_diameter' must give areas pi d^2 / 4 > 0 and finite [m] "
-                f"(got {v.short_repr(d)})"
-            )
-    else:
-        area = _per_thread("thread_area", thread_area, s, "m^2")
-    if material is not None:
-        if thread_modulus is not None or thread_density is not None or thread_strength is not None:
-            raise InputError(
-                "give either 'material' or 'thread_modulus' [Pa], 'thread_density' [kg/m^3] and "
-                "'thread_strength' [Pa], not both"
-            )
-        mat = _material(material)
-        thread_modulus, thread_density = mat.youngs_modulus, mat.density
-        thread_strength = mat.ultimate_strength
-    elif thread_modulus is None or thread_density is None:
-        raise InputError(
-            "give a 'material', or both 'thread_modulus' [Pa] and 'thread_density' [kg/m^3] "
-            f"(got thread_modulus={thread_modulus!r}, thread_density={thread_density!r})"
-        )
+    area = _areas(thread_diameter, thread_area, s)
+    thread_modulus, thread_density, thread_strength = _constants(
+        material, thread_modulus, thread_density, thread_strength
+    )
     return WebMesh(
         positions=pos,
         threads=pairs,
@@ -358,6 +371,49 @@ def web_from_graph(
         hub=hub,
         node_names=v.strings("node_names", node_names),
     )
+
+
+def _areas(diameter: Any, area: Any, s: int) -> np.ndarray:
+    """Per-thread section areas [m^2] from exactly one of ``diameter`` [m] (solid round)
+    or ``area`` [m^2], each a number or (s,) values."""
+    if (diameter is None) == (area is None):
+        raise InputError(
+            "give exactly one of 'thread_diameter' [m] or 'thread_area' [m^2] "
+            f"(got thread_diameter={diameter!r}, thread_area={area!r})"
+        )
+    if diameter is None:
+        return _per_thread("thread_area", area, s, "m^2")
+    d = _per_thread("thread_diameter", diameter, s, "m")
+    if (d <= 0).any():
+        raise InputError(f"'thread_diameter' must be > 0 [m] (got {float(d.min())!r})")
+    with np.errstate(over="ignore", under="ignore"):  # refused below, by name
+        areas = math.pi / 4.0 * d**2
+    if not np.all((areas > 0.0) & np.isfinite(areas)):
+        raise InputError(
+            "'thread_diameter' must give areas pi d^2 / 4 > 0 and finite [m] "
+            f"(got {v.short_repr(d)})"
+        )
+    return areas
+
+
+def _constants(
+    material: Material | str | None, modulus: Any, density: Any, strength: Any
+) -> tuple[Any, Any, Any]:
+    """(modulus [Pa], density [kg/m^3], strength [Pa]): a material's, or those given."""
+    if material is not None:
+        if modulus is not None or density is not None or strength is not None:
+            raise InputError(
+                "give either 'material' or 'thread_modulus' [Pa], 'thread_density' [kg/m^3] and "
+                "'thread_strength' [Pa], not both"
+            )
+        mat = _material(material)
+        return mat.youngs_modulus, mat.density, mat.ultimate_strength
+    if modulus is None or density is None:
+        raise InputError(
+            "give a 'material', or both 'thread_modulus' [Pa] and 'thread_density' [kg/m^3] "
+            f"(got thread_modulus={modulus!r}, thread_density={density!r})"
+        )
+    return modulus, density, strength
 
 
 def _thread_pairs(threads: Any) -> np.ndarray:

@@ -43,6 +43,7 @@ from webmbs.model.network import BodyState, BodyTorque, PointMassNetwork, segmen
 from webmbs.web.mesh import WebMesh
 
 if TYPE_CHECKING:
+    from webmbs.model.mmet import MotorDrive
     from webmbs.web.system import WebSystem
 
 
@@ -117,58 +118,33 @@ def hub_network(
 ) -> PointMassNetwork:
     """The network of ``system`` with its hub node replaced by the rigid hub.
 
-    ``masses``, ``positions``, ``velocities`` are the mesh nodes' (inertial, the hub's mass
-    on the hub node), ``axes`` the web's axes in inertial components (columns).
+    Args:
+        system: the web, with a rigid hub (``hub_radius > 0``).
+        masses: the mesh nodes' masses [kg], the hub's mass on the hub node, shape (n,).
+        positions: the mesh nodes' inertial positions [m], shape (n, 3).
+        velocities: the mesh nodes' inertial velocities [m/s], shape (n, 3).
+        axes: the web's axes in inertial components (columns) [-], the body's rotation.
     """
     mesh, hub_node = system.mesh, system.mesh.hub
     at_hub = hub_threads(mesh)
     radii = anchor_radii(mesh, system.hub_radius, system.boom_length)
-    radius = dict(zip(at_hub.tolist(), radii, strict=True))
     n = mesh.n_nodes
     keep = np.array([i for i in range(n) if i != hub_node])
-    new_index = np.full(n, -1)
-    new_index[keep] = np.arange(n - 1)
-    threads = mesh.threads
+    anchors, attachments = _anchored_threads(mesh, dict(zip(at_hub.tolist(), radii, strict=True)))
     rest = np.array(mesh.rest_lengths, dtype=float)
-    attachments = []
-    anchors = np.empty_like(threads)
-    for s, (i, j) in enumerate(threads):
-        ends = []
-        for a, b in ((i, j), (j, i)):
-            if a == hub_node:
-                direction = mesh.positions[b] - mesh.positions[a]
-                attachments.append(radius[s] * direction / np.linalg.norm(direction))
-                ends.append(n - 1 + len(attachments) - 1)
-            else:
-                ends.append(new_index[a])
-        anchors[s] = ends
     rest[at_hub] -= radii
     stiffness = mesh.axial_stiffness / rest
-    hub = system.hub
     body_mass = float(masses[hub_node])
     anchor_mass = np.concatenate([masses[keep], np.full(len(attachments), body_mass)])
     body = BodyState(
-        name=hub.name,
+        name=system.hub.name,
         mass=body_mass,
-        inertia=hub.inertia,
+        inertia=system.hub.inertia,
         position=positions[hub_node],
         velocity=velocities[hub_node],
         rotation=axes,
         angular_velocity=system.inertial_spin_rate * axes[:, 2],
     )
-    torques = ()
-    if system.motor is not None:
-        drive = system.motor
-        torques = (
-            BodyTorque(
-                body=0,
-                axis=(0.0, 0.0, 1.0),
-                law=drive.torque,
-                counter_inertia=drive.counter_inertia,
-                needs_position=drive.eclipse is not None,
-                update_interval=drive.update_interval,
-            ),
-        )
     return PointMassNetwork(
         masses=masses[keep],
         positions=positions[keep],
@@ -190,7 +166,50 @@ def hub_network(
         bodies=(body,),
         attachments=np.array(attachments, dtype=float).reshape(-1, 3),
         attachment_body=np.zeros(len(attachments), dtype=np.int64),
-        torques=torques,
+        torques=_motor_torques(system.motor),
+    )
+
+
+def _anchored_threads(
+    mesh: WebMesh, radius: dict[int, float]
+) -> tuple[np.ndarray, list[np.ndarray]]:
+    """Every thread's anchor pair, shape (s, 2), and the attachment points [m] in body axes
+    of the hub threads' ends (at ``radius[thread]`` along the thread's rest direction).
+
+    Anchor index ``i < n - 1`` is network node i (the mesh's without the hub node),
+    ``n - 1 + k`` attachment point k, in thread order."""
+    hub_node, n = mesh.hub, mesh.n_nodes
+    keep = np.array([i for i in range(n) if i != hub_node])
+    new_index = np.full(n, -1)
+    new_index[keep] = np.arange(n - 1)
+    attachments: list[np.ndarray] = []
+    anchors = np.empty_like(mesh.threads)
+    for s, (i, j) in enumerate(mesh.threads):
+        ends = []
+        for a, b in ((i, j), (j, i)):
+            if a == hub_node:
+                direction = mesh.positions[b] - mesh.positions[a]
+                attachments.append(radius[s] * direction / np.linalg.norm(direction))
+                ends.append(n - 1 + len(attachments) - 1)
+            else:
+                ends.append(new_index[a])
+        anchors[s] = ends
+    return anchors, attachments
+
+
+def _motor_torques(drive: MotorDrive | None) -> tuple[BodyTorque, ...]:
+    """The hub motor's torque about the body's z axis (the web's normal), or none."""
+    if drive is None:
+        return ()
+    return (
+        BodyTorque(
+            body=0,
+            axis=(0.0, 0.0, 1.0),
+            law=drive.torque,
+            counter_inertia=drive.counter_inertia,
+            needs_position=drive.eclipse is not None,
+            update_interval=drive.update_interval,
+        ),
     )
 
 

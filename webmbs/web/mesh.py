@@ -101,6 +101,17 @@ class WebMesh:
         self._per_thread("thread_area", "m^2", s, strict=True)
         self._per_thread("thread_modulus", "Pa", s, strict=True)
         self._per_thread("thread_density", "kg/m^3", s, strict=False)
+        self._check_strength(s)
+        kinds = tuple(self.thread_kind)
+        if len(kinds) != s:
+            raise InputError(f"'thread_kind' must have {s} entries (got {len(kinds)})")
+        for kind in kinds:
+            v.one_of("thread_kind", kind, THREAD_KINDS)
+        object.__setattr__(self, "thread_kind", kinds)
+        self._check_nodes(pos)
+
+    def _check_strength(self, s: int) -> None:
+        """``thread_strength``: (s,) values > 0 [Pa] or NaN (unknown)."""
         try:
             strength = np.asarray(self.thread_strength, dtype=float)
         except (TypeError, ValueError):
@@ -113,12 +124,10 @@ class WebMesh:
                 f"(got shape {strength.shape}, {v.short_repr(strength)})"
             )
         object.__setattr__(self, "thread_strength", frozen(strength))
-        kinds = tuple(self.thread_kind)
-        if len(kinds) != s:
-            raise InputError(f"'thread_kind' must have {s} entries (got {len(kinds)})")
-        for kind in kinds:
-            v.one_of("thread_kind", kind, THREAD_KINDS)
-        object.__setattr__(self, "thread_kind", kinds)
+
+    def _check_nodes(self, pos: np.ndarray) -> None:
+        """Cells, corners and the hub: node indices in range; the hub at the origin."""
+        n = len(pos)
         cells = tuple(_node_tuple("cells", c, n) for c in self.cells)
         for c in cells:
             if len(c) < 3 or len(set(c)) != len(c):

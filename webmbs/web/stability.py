@@ -97,11 +97,17 @@ def web_stability(
             the rigid body that is the hub (``WebSystem(hub=..., hub_radius > 0)``).
         areas: thread cross-section areas [m^2] for the peak stress, or None.
         offset_fraction: largest centre-of-mass offset, as a fraction of the web's size.
+        max_slack_time: longest time a thread may stay slack [s]; default a quarter of the
+            initial spin period (the web's rate at t = 0).
         taut_at_start_only: judge only the threads taut at t = 0 by ``max_slack_time`` (a
             mesh whose equilibrium leaves threads slack, as a triangular one does); the
             ``slack_fraction`` series still counts every thread.
-        max_slack_time: longest time a thread may stay slack [s]; default a quarter of the
-            initial spin period (the web's rate at t = 0).
+
+    Returns:
+        The metrics at every sample, the verdict, its rule and its reason.
+
+    Raises:
+        InputError: a bad argument, named.
     """
     r = np.asarray(results["position"].values, dtype=float)
     vel = np.asarray(results["velocity"].values, dtype=float)
@@ -111,22 +117,65 @@ def web_stability(
         raise InputError(
             f"'masses' must have one entry per node, shape ({r.shape[1]},) (got {masses.shape})"
         )
+    hub_r, web = _hub_track(results, r, hub)
+    offset_fraction = v.positive("offset_fraction", offset_fraction)
+    shape = _shape(r - hub_r, vel, masses, web)
+    slack = tension <= 0.0
+    if max_slack_time is None:
+        max_slack_time = 0.25 * 2.0 * np.pi / max(abs(float(shape.spin[0])), 1e-300)
+    max_slack_time = v.positive("max_slack_time", max_slack_time, "s")
+    longest = _longest_judged(results.time, slack, taut_at_start_only)
+    limits = _Limits(offset_fraction, shape.size, max_slack_time, taut_at_start_only)
+    reasons = limits.violations(shape, longest)
+    peak_stress = None if areas is None else np.max(tension / np.asarray(areas), axis=1)
+    return WebStability(
+        time=np.asarray(results.time),
+        com_offset_in_plane=shape.in_plane,
+        com_offset_normal=shape.along,
+        flatness=shape.flatness,
+        slack_fraction=slack.mean(axis=1),
+        spin_rate=shape.spin,
+        peak_tension=tension.max(axis=1),
+        peak_stress=peak_stress,
+        longest_slack=longest,
+        size=shape.size,
+        stable=not reasons,
+        rule=limits.rule(),
+        reason="; ".join(reasons) or "all criteria met",
+    )
+
+
+def _hub_track(results: Results, r: np.ndarray, hub: int | str) -> tuple[np.ndarray, np.ndarray]:
+    """The hub's position at every sample [m], (t, 1, 3), and the mask of the web's nodes
+    (all but a hub node; all with a rigid hub named ``hub``)."""
     if isinstance(hub, str):
         names = results.metadata.get("network", {}).get("body_names", [])
         if hub not in names:
             raise InputError(f"'hub' must name one of the run's rigid bodies {names} (got {hub!r})")
         b = names.index(hub)
         hub_r = np.asarray(results["body_position"].values, dtype=float)[:, b : b + 1]
-        web = np.ones(r.shape[1], dtype=bool)
-    else:
-        hub = v.integer_at_least("hub", hub, 0)
-        if hub >= r.shape[1]:
-            raise InputError(f"'hub' must index the {r.shape[1]} nodes (got {hub})")
-        hub_r = r[:, hub : hub + 1]
-        web = np.arange(r.shape[1]) != hub
-    offset_fraction = v.positive("offset_fraction", offset_fraction)
+        return hub_r, np.ones(r.shape[1], dtype=bool)
+    hub = v.integer_at_least("hub", hub, 0)
+    if hub >= r.shape[1]:
+        raise InputError(f"'hub' must index the {r.shape[1]} nodes (got {hub})")
+    return r[:, hub : hub + 1], np.arange(r.shape[1]) != hub
+
+
+@dataclass(frozen=True)
+class _Shape:
+    """The web's centre-of-mass offsets, flatness and mean spin at every sample."""
+
+    in_plane: np.ndarray  # [m]
+    along: np.ndarray  # [m]
+    flatness: np.ndarray  # [m]
+    spin: np.ndarray  # [rad/s]
+    size: float  # [m], the largest node distance from the hub at t = 0
+
+
+def _shape(rel: np.ndarray, vel: np.ndarray, masses: np.ndarray, web: np.ndarray) -> _Shape:
+    """Metrics of the ``web`` nodes from their positions relative to the hub ``rel`` [m] and
+    inertial velocities ``vel`` [m/s], each (t, n, 3), and node ``masses`` [kg]."""
     m = masses[web]
-    rel = r - hub_r  # from the hub
     com = np.einsum("n,tnk->tk", m, rel[:, web]) / m.sum()
     com_v = np.einsum("n,tnk->tk", m, vel[:, web]) / m.sum()
     d = rel[:, web] - com[:, None]
@@ -140,45 +189,39 @@ def web_stability(
     flat_d = d - height[..., None] * normal[:, None]
     inertia = np.einsum("n,tn->t", m, np.sum(flat_d**2, axis=-1))
     spin = np.einsum("tk,tk->t", h, normal) / inertia
-    slack = tension <= 0.0
     size = float(np.max(np.linalg.norm(rel[0], axis=1)))
-    if max_slack_time is None:
-        max_slack_time = 0.25 * 2.0 * np.pi / max(abs(float(spin[0])), 1e-300)
-    max_slack_time = v.positive("max_slack_time", max_slack_time, "s")
-    if not isinstance(taut_at_start_only, bool):
-        raise InputError(f"'taut_at_start_only' must be True or False (got {taut_at_start_only!r})")
-    judged = ~slack[0] if taut_at_start_only else np.ones(slack.shape[1], dtype=bool)
-    longest = _longest_run(results.time, slack[:, judged]) if judged.any() else 0.0
-    limit = offset_fraction * size
-    rule = (
-        f"stable if |CoM - hub| in plane and along the normal each stay <= {offset_fraction:g} "
-        f"x web size ({limit:.4g} m) and no thread"
-        f"{' taut at t = 0' if taut_at_start_only else ''} stays slack longer than "
-        f"{max_slack_time:.4g} s"
-    )
-    reasons = []
-    if in_plane.max() > limit:
-        reasons.append(f"in-plane CoM offset reached {in_plane.max():.4g} m")
-    if np.abs(along).max() > limit:
-        reasons.append(f"normal CoM offset reached {np.abs(along).max():.4g} m")
-    if longest > max_slack_time:
-        reasons.append(f"a thread stayed slack for {longest:.4g} s")
-    peak_stress = None if areas is None else np.max(tension / np.asarray(areas), axis=1)
-    return WebStability(
-        time=np.asarray(results.time),
-        com_offset_in_plane=in_plane,
-        com_offset_normal=along,
-        flatness=flatness,
-        slack_fraction=slack.mean(axis=1),
-        spin_rate=spin,
-        peak_tension=tension.max(axis=1),
-        peak_stress=peak_stress,
-        longest_slack=longest,
-        size=size,
-        stable=not reasons,
-        rule=rule,
-        reason="; ".join(reasons) or "all criteria met",
-    )
+    return _Shape(in_plane, along, flatness, spin, size)
+
+
+@dataclass(frozen=True)
+class _Limits:
+    """The verdict's rule: offsets within ``fraction`` of the web's ``size`` [m], no thread
+    slack longer than ``slack_time`` [s] (only those taut at t = 0 if ``taut_only``)."""
+
+    fraction: float
+    size: float
+    slack_time: float
+    taut_only: bool
+
+    def rule(self) -> str:
+        limit = self.fraction * self.size
+        return (
+            f"stable if |CoM - hub| in plane and along the normal each stay <= {self.fraction:g} "
+            f"x web size ({limit:.4g} m) and no thread"
+            f"{' taut at t = 0' if self.taut_only else ''} stays slack longer than "
+            f"{self.slack_time:.4g} s"
+        )
+
+    def violations(self, shape: _Shape, longest: float) -> list[str]:
+        limit = self.fraction * self.size
+        reasons = []
+        if shape.in_plane.max() > limit:
+            reasons.append(f"in-plane CoM offset reached {shape.in_plane.max():.4g} m")
+        if np.abs(shape.along).max() > limit:
+            reasons.append(f"normal CoM offset reached {np.abs(shape.along).max():.4g} m")
+        if longest > self.slack_time:
+            reasons.append(f"a thread stayed slack for {longest:.4g} s")
+        return reasons
 
 
 def _plane_normals(d: np.ndarray, m: np.ndarray, dv: np.ndarray) -> np.ndarray:
@@ -190,6 +233,14 @@ def _plane_normals(d: np.ndarray, m: np.ndarray, dv: np.ndarray) -> np.ndarray:
     h = np.einsum("n,tnk->tk", m, np.cross(d, dv))
     sign = np.where(np.einsum("tk,tk->t", normal, h) < 0.0, -1.0, 1.0)
     return normal * sign[:, None]
+
+
+def _longest_judged(time: np.ndarray, slack: np.ndarray, taut_at_start_only: bool) -> float:
+    """Longest slack run [s] of the threads judged: all, or those taut at t = 0."""
+    if not isinstance(taut_at_start_only, bool):
+        raise InputError(f"'taut_at_start_only' must be True or False (got {taut_at_start_only!r})")
+    judged = ~slack[0] if taut_at_start_only else np.ones(slack.shape[1], dtype=bool)
+    return _longest_run(time, slack[:, judged]) if judged.any() else 0.0
 
 
 def _longest_run(time: np.ndarray, slack: np.ndarray) -> float:

@@ -342,6 +342,39 @@ def stability_sweep(
             initial spin period.
         progress: called with every case as soon as it is done (e.g. to print it).
     """
+    vals = _values(parameter, unit, values)
+    if not callable(build):
+        raise InputError(
+            f"'build' must be a function of the value returning a web model (got "
+            f"{type(build).__name__} {build!r})"
+        )
+    duration = v.positive("duration", duration, "s")
+    names = _labels(labels, vals, unit)
+    v.one_of("frame", frame, FRAMES)
+    if solver is not None and not (isinstance(solver, SolverSettings) or callable(solver)):
+        raise InputError(
+            "'solver' must be a SolverSettings, a function of the model giving one, or None "
+            f"(got {type(solver).__name__} {solver!r})"
+        )
+    offset_fraction = v.positive("offset_fraction", offset_fraction)
+    if max_slack_time is not None:
+        max_slack_time = v.positive("max_slack_time", max_slack_time, "s")
+    if progress is not None and not callable(progress):
+        raise InputError(f"'progress' must be a function or None (got {progress!r})")
+    cases = []
+    for value, label in zip(vals, names, strict=True):
+        case = _run_case(
+            value, label, build, duration, frame, solver, offset_fraction, max_slack_time
+        )
+        cases.append(case)
+        if progress is not None:
+            progress(case)
+    rule = next((c.stability.rule for c in cases if c.stability is not None), "no case ran")
+    return StabilitySweep(parameter.strip(), unit, tuple(cases), duration, frame, rule)
+
+
+def _values(parameter: Any, unit: Any, values: Any) -> list[float]:
+    """The sweep's values, finite and at least one, checked by name with its name and unit."""
     if not isinstance(parameter, str) or not parameter.strip():
         raise InputError(f"'parameter' must be a non-empty name (got {parameter!r})")
     if not isinstance(unit, str):
@@ -354,42 +387,17 @@ def stability_sweep(
     vals = [v.real(f"values[{k}]", x, unit) for k, x in enumerate(values)]
     if not vals:
         raise InputError("'values' must hold at least one value (got an empty sequence)")
-    if not callable(build):
-        raise InputError(
-            f"'build' must be a function of the value returning a web model (got "
-            f"{type(build).__name__} {build!r})"
-        )
-    duration = v.positive("duration", duration, "s")
-    if labels is None:
-        names = [f"{x:g}{' ' + unit if unit else ''}" for x in vals]
-    else:
-        names = list(labels)
-        if len(names) != len(vals) or not all(isinstance(x, str) for x in names):
-            raise InputError(
-                f"'labels' must be {len(vals)} strings, one per value (got {labels!r})"
-            )
-    v.one_of("frame", frame, FRAMES)
-    if solver is not None and not (isinstance(solver, SolverSettings) or callable(solver)):
-        raise InputError(
-            "'solver' must be a SolverSettings, a function of the model giving one, or None "
-            f"(got {type(solver).__name__} {solver!r})"
-        )
-    offset_fraction = v.positive("offset_fraction", offset_fraction)
-    if max_slack_time is not None:
-        max_slack_time = v.positive("max_slack_time", max_slack_time, "s")
-    if progress is not None and not callable(progress):
-        raise InputError(f"'progress' must be a function or None (got {progress!r})")
+    return vals
 
-    cases = []
-    for value, label in zip(vals, names, strict=True):
-        case = _run_case(
-            value, label, build, duration, frame, solver, offset_fraction, max_slack_time
-        )
-        cases.append(case)
-        if progress is not None:
-            progress(case)
-    rule = next((c.stability.rule for c in cases if c.stability is not None), "no case ran")
-    return StabilitySweep(parameter.strip(), unit, tuple(cases), duration, frame, rule)
+
+def _labels(labels: Sequence[str] | None, vals: list[float], unit: str) -> list[str]:
+    """One label per value: ``labels``, or ``"{value:g} {unit}"``."""
+    if labels is None:
+        return [f"{x:g}{' ' + unit if unit else ''}" for x in vals]
+    names = list(labels)
+    if len(names) != len(vals) or not all(isinstance(x, str) for x in names):
+        raise InputError(f"'labels' must be {len(vals)} strings, one per value (got {labels!r})")
+    return names
 
 
 def _run_case(
@@ -412,37 +420,26 @@ def _run_case(
             f"with_robots(WebSystem, ...)) (got {type(model).__name__} for value {value!r})"
         )
     period = float(model.spin_period)
+
+    def case(
+        st: WebStability | None, verdict: str, reason: str, steps: int, broken: int = 0
+    ) -> StabilityCase:
+        wall = _time.perf_counter() - start
+        return StabilityCase(
+            value, label, mesh.total_mass, period, st, verdict, reason, steps, wall, broken
+        )
+
     try:  # the network (and an inertial solver's step) needs the equilibrium
         settings = explicit_solver(model) if solver is None else solver
         if not isinstance(settings, SolverSettings):
             settings = settings(model)
         sim = Simulation(model, frame=frame, solver=settings)
     except EquilibriumError as exc:
-        return StabilityCase(
-            value,
-            label,
-            mesh.total_mass,
-            period,
-            None,
-            "no equilibrium",
-            str(exc),
-            0,
-            _time.perf_counter() - start,
-        )
+        return case(None, "no equilibrium", str(exc), 0)
     res = sim.run(duration=duration, raise_on_failure=False)
     steps = int(res.metadata["steps"])
     if len(res.time) < 2:
-        return StabilityCase(
-            value,
-            label,
-            mesh.total_mass,
-            period,
-            None,
-            "stopped",
-            res.status,
-            steps,
-            _time.perf_counter() - start,
-        )
+        return case(None, "stopped", res.status, steps)
     st = web_stability(
         res,
         sim.network.masses,
@@ -458,18 +455,7 @@ def _run_case(
         verdict, reason = "stopped", f"{res.status}; {st.reason}"
     if broken:
         reason += f"; {broken} threads broke"
-    return StabilityCase(
-        value,
-        label,
-        mesh.total_mass,
-        period,
-        st,
-        verdict,
-        reason,
-        steps,
-        _time.perf_counter() - start,
-        broken,
-    )
+    return case(st, verdict, reason, steps, broken)
 
 
 __all__ = ["COLUMNS", "StabilityCase", "StabilitySweep", "explicit_solver", "stability_sweep"]
