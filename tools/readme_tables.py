@@ -1,91 +1,217 @@
-"""Write the validation and benchmark tables of README.md from the JSON files.
+"""The validation and benchmark tables, made from the JSON files in docs/data/.
 
-webmbs validate --json out/validation.json && webmbs bench --json out/bench.json
-python tools/readme_tables.py
+The one place that turns ``webmbs validate --json`` and ``webmbs bench --json`` output into
+Markdown: the documentation site renders its full tables with it at build time
+(``docs/hooks.py``), and this script writes the README's headline tables. Refresh the data,
+then the README (the site needs no step of its own)::
+
+    webmbs validate --json docs/data/validation.json
+    webmbs bench --json docs/data/bench.json
+    python tools/readme_tables.py            # --check: exit 1 if the README is out of date
+
+A table sits between ``<!-- NAME -->`` and ``<!-- /NAME -->`` (a lone ``<!-- NAME -->``
+is filled the first time); ``NAME`` is a key of :data:`TABLES`.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import re
+import sys
+from collections.abc import Callable
 from pathlib import Path
 
-from webmbs.validate.runner import markdown_cell
-
 ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "docs" / "data"
+README = ROOT / "README.md"
+
+# The README's headline rows, by name (a name missing from the JSON is an error).
+HEADLINE_CHECKS = (
+    "libration_small_period",
+    "libration_psi_vs_lagrangian",
+    "eccentric_pitch",
+    "massive_tension_convergence_order",
+    "deployment_angle_c025_path",
+    "mmet_spinup_angular_momentum",
+    "release_apogee_hanging_tether",
+    "co_rotating_taut_web_position_error",
+    "robots_conserve_angular_momentum_asymmetric",
+    "spin_tension_mesh_richardson",
+)
+HEADLINE_BENCH = (
+    "dumbbell_10_orbits",
+    "tether_100_segments_1_orbit",
+    "mmet_spinup_0.1_orbit",
+    "deploy_5_segments_1_orbit",
+    "web_400_nodes_1_spin",
+    "web_400_nodes_4_robots_1_spin",
+    "web_10001_nodes_100_steps_implicit_after_startup",
+    "study_4_cases_2_workers",
+)
+
+
+def cell(text: str) -> str:
+    """A Markdown table cell: pipes escaped."""
+    return text.replace("|", "\\|")
+
+
+def check_row(r: dict) -> str:
+    """One validation check as a table row."""
+    return (
+        f"| `{r['name']}` | {cell(r['quantity'])} | {r['measured']:.6g} {r['unit']} | "
+        f"{r['reference']:.6g} | {r['rel_error']:.1e} | {r['tolerance']:.0e} | "
+        f"{'pass' if r['passed'] else '**FAIL**'} |"
+    )
 
 
 def validation_table(rows: list[dict]) -> str:
+    """Every validation check: measured, reference, relative error, tolerance, verdict."""
     lines = [
         "| check | quantity | measured | reference | rel. error | tolerance | |",
         "|---|---|---|---|---|---|---|",
     ]
-    for r in rows:
-        lines.append(
-            f"| `{r['name']}` | {markdown_cell(r['quantity'])} | {r['measured']:.6g} {r['unit']} | "
-            f"{r['reference']:.6g} | {r['rel_error']:.1e} | {r['tolerance']:.0e} | "
-            f"{'pass' if r['passed'] else '**FAIL**'} |"
-        )
-    return "\n".join(lines)
+    return "\n".join(lines + [check_row(r) for r in rows])
+
+
+def validation_summary(rows: list[dict]) -> str:
+    """One sentence: how many checks passed."""
+    passed = sum(r["passed"] for r in rows)
+    verdict = "all pass" if passed == len(rows) else f"**{len(rows) - passed} FAIL**"
+    return f"{len(rows)} checks, {verdict}."
+
+
+def validation_headline(rows: list[dict]) -> str:
+    """The summary and the :data:`HEADLINE_CHECKS` rows."""
+    table = validation_table(pick(rows, HEADLINE_CHECKS))
+    return f"{validation_summary(rows)}\n\n{table}"
+
+
+def per_period(r: dict) -> str:
+    """Wall time per orbit, or per spin for a web (and after its start-up where measured)."""
+    per_spin = r.get("wall_per_spin_s")
+    per = f"{r['wall_per_orbit_s']:.4f}" if per_spin is None else f"{per_spin:.1f} per spin"
+    if r.get("wall_per_spin_after_startup_s") is not None:
+        per += f" ({r['wall_per_spin_after_startup_s']:.2g} after start-up)"
+    return per
+
+
+def target(r: dict) -> str:
+    """The case's wall-time target and whether it was met ("" without one)."""
+    if r["target_wall_s"] is None:
+        return ""
+    return f"<= {r['target_wall_s']:g} s: {'met' if r['within_target'] else '**missed**'}"
+
+
+def floor_cell(r: dict) -> str:
+    """Cost per RK44 step against the compiled floor, and the wall ratio at equal accuracy."""
+    ratio = r.get("step_ratio_vs_floor")
+    floor = (
+        "n/a"
+        if ratio is None
+        else f"{r['rk44_us_per_step']:.0f} / {r['floor_us_per_step']:.1f} = {ratio:.1f}x"
+    )
+    if r.get("ratio_vs_floor") is not None:
+        floor += f"; equal accuracy: {r['ratio_vs_floor']:.2f}x"
+    return floor
+
+
+def cores_cell(r: dict) -> str:
+    """The speed-up on the second core, where measured."""
+    if r.get("speedup_2_threads") is not None:
+        return f"2 threads: x{r['speedup_2_threads']:.2f}"
+    if r.get("speedup_2_workers") is not None:
+        return f"2 workers: x{r['speedup_2_workers']:.2f}"
+    return ""
+
+
+def bench_row(r: dict) -> str:
+    """One benchmark case as a table row."""
+    return (
+        f"| `{r['name']}` | {r.get('nodes', r['n_nodes'])} | {r['method']}, "
+        f"{r['step_s']:.3g} s | {r['wall_s']:.3f} | {per_period(r)} | {r['steps']} | "
+        f"{r['real_time_factor']:.3g} | {r['ratio_vs_scipy_analytic']:.2f} | {floor_cell(r)} | "
+        f"{target(r)} | {cores_cell(r)} |"
+    )
 
 
 def bench_table(rows: list[dict]) -> str:
+    """Every benchmark case: wall time, steps, real-time factor and the comparisons."""
     lines = [
         "| case | nodes | method, h | wall [s] | per orbit (web: per spin) [s] | steps | "
         "real-time factor | x scipy | RK44 vs floor [us/step]; wall vs floor | target | "
         "2 cores |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for r in rows:
-        target = (
-            ""
-            if r["target_wall_s"] is None
-            else (f"<= {r['target_wall_s']:g} s: {'met' if r['within_target'] else '**missed**'}")
-        )
-        per_spin = r.get("wall_per_spin_s")
-        per = f"{r['wall_per_orbit_s']:.4f}" if per_spin is None else f"{per_spin:.1f} per spin"
-        if r.get("wall_per_spin_after_startup_s") is not None:
-            per += f" ({r['wall_per_spin_after_startup_s']:.2g} after start-up)"
-        ratio = r.get("step_ratio_vs_floor")
-        floor = (
-            "n/a"
-            if ratio is None
-            else f"{r['rk44_us_per_step']:.0f} / {r['floor_us_per_step']:.1f} = {ratio:.1f}x"
-        )
-        if r.get("ratio_vs_floor") is not None:
-            floor += f"; equal accuracy: {r['ratio_vs_floor']:.2f}x"
-        cores = ""
-        if r.get("speedup_2_threads") is not None:
-            cores = f"2 threads: x{r['speedup_2_threads']:.2f}"
-        elif r.get("speedup_2_workers") is not None:
-            cores = f"2 workers: x{r['speedup_2_workers']:.2f}"
+    return "\n".join(lines + [bench_row(r) for r in rows])
+
+
+def bench_headline(rows: list[dict]) -> str:
+    """The :data:`HEADLINE_BENCH` rows: wall time, per orbit or spin, real-time factor."""
+    lines = [
+        "| case | nodes | method, h | wall [s] | per orbit (web: per spin) [s] | "
+        "real-time factor | 2 cores |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in pick(rows, HEADLINE_BENCH):
         lines.append(
             f"| `{r['name']}` | {r.get('nodes', r['n_nodes'])} | {r['method']}, "
-            f"{r['step_s']:.3g} s | {r['wall_s']:.3f} | {per} | {r['steps']} | "
-            f"{r['real_time_factor']:.3g} | {r['ratio_vs_scipy_analytic']:.2f} | {floor} | "
-            f"{target} | {cores} |"
+            f"{r['step_s']:.3g} s | {r['wall_s']:.3f} | {per_period(r)} | "
+            f"{r['real_time_factor']:.3g} | {cores_cell(r)} |"
         )
     return "\n".join(lines)
 
 
-def replace(text: str, marker: str, table: str) -> str:
-    pattern = re.compile(rf"<!-- {marker} -->.*?<!-- /{marker} -->|<!-- {marker} -->", re.S)
-    return pattern.sub(lambda _: f"<!-- {marker} -->\n{table}\n<!-- /{marker} -->", text, count=1)
+def pick(rows: list[dict], names: tuple[str, ...]) -> list[dict]:
+    """The rows named, in that order; a name missing from the data raises KeyError."""
+    by_name = {r["name"]: r for r in rows}
+    missing = [n for n in names if n not in by_name]
+    if missing:
+        raise KeyError(f"rows {missing} are not in the data (names: {sorted(by_name)})")
+    return [by_name[n] for n in names]
 
 
-def main() -> None:
-    readme = ROOT / "README.md"
-    text = readme.read_text()
-    text = replace(
-        text,
-        "validation table",
-        validation_table(json.loads((ROOT / "out/validation.json").read_text())),
-    )
-    text = replace(
-        text, "bench table", bench_table(json.loads((ROOT / "out/bench.json").read_text()))
-    )
-    readme.write_text(text)
+# marker name -> (JSON file in docs/data, table function)
+TABLES: dict[str, tuple[str, Callable[[list[dict]], str]]] = {
+    "validation table": ("validation.json", validation_table),
+    "validation headline": ("validation.json", validation_headline),
+    "validation summary": ("validation.json", validation_summary),
+    "bench table": ("bench.json", bench_table),
+    "bench headline": ("bench.json", bench_headline),
+}
+
+
+def marker_pattern(marker: str) -> re.Pattern[str]:
+    """``<!-- marker -->...<!-- /marker -->``, or a lone ``<!-- marker -->``."""
+    return re.compile(rf"<!-- {marker} -->.*?<!-- /{marker} -->|<!-- {marker} -->", re.S)
+
+
+def render(text: str, data: Path = DATA) -> str:
+    """``text`` with every table marker it holds filled from the JSON files in ``data``."""
+    for marker, (name, make) in TABLES.items():
+        pattern = marker_pattern(marker)
+        if pattern.search(text):
+            table = make(json.loads((data / name).read_text()))
+            block = f"<!-- {marker} -->\n{table}\n<!-- /{marker} -->"
+            text = pattern.sub(lambda _, b=block: b, text, count=1)
+    return text
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Write the README's tables (``--check``: only say whether they are up to date)."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="exit 1 if README.md is stale")
+    args = parser.parse_args(argv)
+    text = README.read_text()
+    new = render(text)
+    if args.check:
+        if new != text:
+            print("README.md tables differ from docs/data/*.json: run tools/readme_tables.py")
+            return 1
+        return 0
+    README.write_text(new)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
