@@ -1,9 +1,11 @@
 """Studies at their edges: a full disk (or a file-size limit) is refused before the study
 starts, with one line naming the folder, and leaves no half-written file; the ``[maps]``
-pairs and the ``[quick]`` table are checked in every spec, not only where they are used."""
+pairs and the ``[quick]`` table are checked in every spec, not only where they are used; the
+progress bar is drawn on a terminal only."""
 
 from __future__ import annotations
 
+import io
 import os
 import resource
 import signal
@@ -17,6 +19,7 @@ import webmbs.studies.runner as runner
 from webmbs.errors import InputError
 from webmbs.studies import Parameter, grid
 from webmbs.studies._testing import product_case
+from webmbs.studies.progress import ProgressBar
 from webmbs.studies.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -150,3 +153,32 @@ def test_a_good_quick_table_is_checked_always_and_applies_only_with_quick(tmp_pa
     assert (len(full.design), dict(full.fixed)) == (3, {"y": 1.0})
     assert (len(fast.design), dict(fast.fixed)) == (2, {"y": 1.0, "delay": 0.0})
     assert fast.out.name == "out-quick"
+
+
+# -- the progress bar ----------------------------------------------------------------------------
+class _Terminal(io.StringIO):
+    """A stream that says it is a terminal."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def test_the_progress_bar_draws_counts_and_failures_on_a_terminal():
+    stream = _Terminal()
+    bar = ProgressBar(4, stream=stream)
+    bar.update(0, 0)
+    bar.update(2, 1)
+    bar.close()
+    text = stream.getvalue()
+    assert "3/4" in text and "1 failed" in text
+    assert text.endswith("\n")  # the line is ended for what the study prints next
+
+
+@pytest.mark.parametrize(
+    ("stream", "enabled"), [(io.StringIO(), True), (_Terminal(), False)], ids=["file", "off"]
+)
+def test_the_progress_bar_is_quiet_off_a_terminal_and_when_disabled(stream, enabled):
+    bar = ProgressBar(4, enabled=enabled, stream=stream)
+    bar.update(1, 1)
+    bar.close()
+    assert stream.getvalue() == ""

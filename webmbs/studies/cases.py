@@ -41,59 +41,19 @@ _WEB_METRICS = {
 }
 
 
-@declare_metrics(**_WEB_METRICS)
-def web_stability_case(
+def _loaded_web(
     web_mass: float,
     robot_mass: float,
     spin_rate: float,
     satellite_mass: float,
-    *,
-    divisions: int = 4,
-    spins: float = 1.0,
-    hub_mass: float = 10.0,
-    robot_speed: float = 0.5,
-    frame: str = "orbital",
-) -> dict[str, float | bool]:
-    """One spinning-web stability run (thesis ch. 6) reduced to scalar metrics.
-
-    The reference web (20 m square, 0.5 mm Dyneema threads, ``divisions`` cells per edge,
-    500 km circular orbit, damping ratio 0.05, pretensioned) with its threads' density
-    scaled to total ``web_mass`` (section and E A kept, as ``models/web_stability_web_mass.py``
-    does), ``satellite_mass`` on each of its four corners and a ``hub_mass`` hub, spinning at
-    ``spin_rate``. One robot of ``robot_mass`` crawls at ``robot_speed`` (equal ramps of
-    ``robot_speed`` [m/s^2]) from the hub to the middle of one edge; ``robot_mass = 0`` runs
-    the web without it. ``spins`` spin periods, RK44 at three times the threads' axial step
-    (:func:`webmbs.web.study.explicit_solver`).
-
-    Args:
-        web_mass: mass of the threads [kg], > 0.
-        robot_mass: mass of the robot [kg], >= 0.
-        spin_rate: spin rate about the web's normal relative to LVLH [rad/s], > 0.
-        satellite_mass: mass of each corner satellite [kg], >= 0.
-        divisions: cells per edge, >= 2. Measured (one core, one spin at 0.5 rad/s, 0.5 kg
-            robot): 4 x 4 (25 nodes) 3.0 s, 6 x 6 (49 nodes) 8.7 s; over the 40 cases of
-            ``models/web_stability_maps.py`` (4 x 4, one spin) 1.5-14 s each, the faster
-            spins and heavier corners costing most (shorter axial step).
-        spins: simulated time in spin periods, > 0.
-        hub_mass: hub mass [kg], >= 0.
-        robot_speed: the robot's crawl speed [m/s], > 0.
-        frame: ``"orbital"``, ``"hill"`` or ``"inertial"``.
-
-    Returns:
-        The metrics declared in ``web_stability_case.metrics`` (units there); NaN where the
-        run gave no samples (no equilibrium, or a stop at t = 0).
-    """
+    divisions: int,
+    hub_mass: float,
+    robot_speed: float,
+) -> tuple[Any, float]:
+    """The reference web of :func:`web_stability_case` (its arguments checked) with its robot,
+    and the web's spin period [s]."""
     from webmbs.model.robots import Robot, with_robots
     from webmbs.web.reference import edge_route, reference_mesh, reference_web
-    from webmbs.web.study import stability_sweep
-
-    web_mass = v.positive("web_mass", web_mass, "kg")
-    robot_mass = v.non_negative("robot_mass", robot_mass, "kg")
-    spin_rate = v.positive("spin_rate", spin_rate, "rad/s")
-    satellite_mass = v.non_negative("satellite_mass", satellite_mass, "kg")
-    divisions = v.integer_at_least("divisions", divisions, 2)
-    spins = v.positive("spins", spins)
-    robot_speed = v.positive("robot_speed", robot_speed, "m/s")
 
     base = reference_mesh(divisions)
     mesh = dataclasses.replace(
@@ -111,10 +71,11 @@ def web_stability_case(
         route = edge_route(mesh, divisions)
         robot = Robot("r0", robot_mass, route, speed=robot_speed, acceleration=robot_speed)
         model = with_robots(web, [robot])
-    sweep = stability_sweep(
-        "case", "", [0.0], lambda _: model, duration=spins * web.spin_period, frame=frame
-    )
-    case = sweep.cases[0]
+    return model, web.spin_period
+
+
+def _web_metrics(case: Any) -> dict[str, float | bool]:
+    """The metrics of ``_WEB_METRICS`` from one :class:`~webmbs.web.study.StabilityCase`."""
     row = case.row()
     return {
         "stable": case.verdict == "stable",
@@ -128,6 +89,67 @@ def web_stability_case(
         "spin_rate_end": row["spin_end"],
         "broken_threads": float(case.broken),
     }
+
+
+@declare_metrics(**_WEB_METRICS)
+def web_stability_case(
+    web_mass: float,
+    robot_mass: float,
+    spin_rate: float,
+    satellite_mass: float,
+    *,
+    divisions: int = 4,
+    spins: float = 1.0,
+    hub_mass: float = 10.0,
+    robot_speed: float = 0.5,
+    frame: str = "orbital",
+) -> dict[str, float | bool]:
+    """One spinning-web stability run (thesis ch. 6) reduced to scalar metrics.
+
+    The reference web (20 m square, 0.5 mm Dyneema threads, ``divisions`` cells per edge,
+    500 km circular orbit, damping ratio 0.05, pretensioned) with its threads' density
+    scaled to total ``web_mass`` (section and E A kept, as the ``web_mass`` sweep of
+    ``models/web_stability.py`` does), ``satellite_mass`` on each of its four corners and a
+    ``hub_mass`` hub, spinning at ``spin_rate``. One robot of ``robot_mass`` crawls at
+    ``robot_speed`` (equal ramps of ``robot_speed`` [m/s^2]) from the hub to the middle of
+    one edge; ``robot_mass = 0`` runs the web without it. ``spins`` spin periods, RK44 at
+    three times the threads' axial step (:func:`webmbs.web.study.explicit_solver`).
+
+    Args:
+        web_mass: mass of the threads [kg], > 0.
+        robot_mass: mass of the robot [kg], >= 0.
+        spin_rate: spin rate about the web's normal relative to LVLH [rad/s], > 0.
+        satellite_mass: mass of each corner satellite [kg], >= 0.
+        divisions: cells per edge, >= 2 (the cost grows with it: see the studies design
+            note).
+        spins: simulated time in spin periods, > 0.
+        hub_mass: hub mass [kg], >= 0.
+        robot_speed: the robot's crawl speed [m/s], > 0.
+        frame: ``"orbital"``, ``"hill"`` or ``"inertial"``.
+
+    Returns:
+        The metrics declared in ``web_stability_case.metrics`` (units there); NaN where the
+        run gave no samples (no equilibrium, or a stop at t = 0).
+
+    Raises:
+        InputError: an argument out of its range.
+    """
+    from webmbs.web.study import stability_sweep
+
+    web_mass = v.positive("web_mass", web_mass, "kg")
+    robot_mass = v.non_negative("robot_mass", robot_mass, "kg")
+    spin_rate = v.positive("spin_rate", spin_rate, "rad/s")
+    satellite_mass = v.non_negative("satellite_mass", satellite_mass, "kg")
+    divisions = v.integer_at_least("divisions", divisions, 2)
+    spins = v.positive("spins", spins)
+    robot_speed = v.positive("robot_speed", robot_speed, "m/s")
+    model, period = _loaded_web(
+        web_mass, robot_mass, spin_rate, satellite_mass, divisions, hub_mass, robot_speed
+    )
+    sweep = stability_sweep(
+        "case", "", [0.0], lambda _: model, duration=spins * period, frame=frame
+    )
+    return _web_metrics(sweep.cases[0])
 
 
 @declare_metrics(

@@ -277,9 +277,8 @@ def _cases(names: Sequence[str], rows: Sequence[Sequence[Value]]) -> tuple[Case,
     )
 
 
-#: Memory of a design per case and per parameter value [bytes]: 480-530 B per case were
-#: measured for 2-3 parameters (a Case, its mapping and the row), so 400 B per case plus
-#: 100 B per value, with the same margin again for the table and its JSON.
+#: Memory of a design per case and per parameter value [bytes], with the same margin again
+#: for the table and its JSON (how they were measured: docs/design/studies.md).
 CASE_BYTES = 400.0
 VALUE_BYTES = 100.0
 

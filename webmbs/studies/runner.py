@@ -27,7 +27,8 @@
 - **Failures.** Any exception in a case function, a return value that is not a mapping of
   the declared metrics, or a worker that dies, is recorded as a failed case with its
   error and traceback; the other cases go on.
-- **Progress.** A one-line bar on stderr (:class:`~webmbs.studies.progress.ProgressBar`).
+- **Progress.** A tqdm bar on stderr when it is a terminal
+  (:class:`~webmbs.studies.progress.ProgressBar`).
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ import os
 import time
 import traceback as _traceback
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -45,7 +47,7 @@ from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.results.series import make_folder
 from webmbs.studies.checks import accepts_seed, check_arguments
-from webmbs.studies.design import Design
+from webmbs.studies.design import Case, Design
 from webmbs.studies.metrics import Metric, check_metrics
 from webmbs.studies.progress import ProgressBar
 from webmbs.studies.table import (
@@ -226,6 +228,94 @@ def _check_out_dir(out: Path, fingerprint: str) -> None:
         )
 
 
+@dataclass
+class _Study:
+    """One study's checked inputs, folder and records (the records grow as cases finish)."""
+
+    fn: Callable[..., Any]
+    design: Design
+    fixed: dict[str, Any]
+    declared: dict[str, Metric]
+    seeded: bool
+    name: str
+    out: Path
+    fingerprint: str
+    records: dict[str, CaseRecord] = field(default_factory=dict)
+
+    @property
+    def cases_dir(self) -> Path:
+        """The folder of the case files."""
+        return self.out / "cases"
+
+    def table(self) -> StudyTable:
+        """The table of the records so far."""
+        recs = tuple(self.records.values())
+        return StudyTable(
+            self.design, recs, metric_columns(self.declared, recs), self.name, self.fixed
+        )
+
+    def write_table(self) -> StudyTable:
+        """Write the table of the records so far (``study.csv``, ``study.json``)."""
+        table = self.table()
+        table.write(self.out)
+        return table
+
+    def counts(self) -> tuple[int, int]:
+        """Cases finished ok and failed."""
+        failed = sum(not r.ok for r in self.records.values())
+        return len(self.records) - failed, failed
+
+
+def _check_options(
+    design: Any,
+    fixed: Any,
+    scheduler: Any,
+    n_workers: Any,
+    progress: Any,
+    retry_failed: Any,
+) -> tuple[dict[str, Any], str | None, int | None]:
+    """The checked ``fixed``, ``scheduler`` and ``n_workers`` of :func:`run_study`."""
+    if not isinstance(design, Design):
+        raise InputError(f"'design' must be a Design (got {type(design).__name__})")
+    if fixed is None:
+        fixed = {}
+    if not isinstance(fixed, Mapping) or not all(isinstance(k, str) for k in fixed):
+        raise InputError(f"'fixed' must map argument names to values (got {fixed!r})")
+    fixed = dict(fixed)
+    scheduler = _check_scheduler(scheduler)
+    if n_workers is not None:
+        n_workers = v.integer_at_least("n_workers", n_workers, 1)
+        if scheduler is not None:
+            raise InputError(
+                f"'n_workers' applies to the local cluster only (got n_workers={n_workers} "
+                f"with scheduler {scheduler!r})"
+            )
+    for name, flag in (("progress", progress), ("retry_failed", retry_failed)):
+        if not isinstance(flag, bool):
+            raise InputError(f"'{name}' must be True or False (got {flag!r})")
+    return fixed, scheduler, n_workers
+
+
+def _open_study(
+    fn: Callable[..., Any], design: Design, fixed: dict[str, Any], out: Path, retry_failed: bool
+) -> _Study:
+    """Check the arguments against ``fn``, prepare the folder and load its finished cases."""
+    check_arguments(fn, design.names, fixed)
+    declared = case_metrics(fn)
+    seeded = accepts_seed(fn)
+    name = case_name(fn)
+    make_folder(out / "cases", "the study's 'out_dir' cases folder")
+    fingerprint = study_fingerprint(design, name, fixed)
+    _check_out_dir(out, fingerprint)
+    check_room(out)
+    study = _Study(fn, design, fixed, declared, seeded, name, out, fingerprint)
+    records = load_records(study.cases_dir, design)
+    if retry_failed:
+        records = {k: r for k, r in records.items() if r.ok}
+    study.records = records
+    return study
+
+
 def run_study(
     case_function: Callable[..., Mapping[str, Any]] | str,
     design: Design,
@@ -251,94 +341,78 @@ def run_study(
         scheduler: None (a local cluster) or a scheduler address ``tcp://host:port``.
         n_workers: worker processes of the local cluster, >= 1 (default: one per core);
             only with ``scheduler=None``.
-        progress: draw the progress bar on stderr.
+        progress: draw the progress bar on stderr (on a terminal only).
         retry_failed: rerun the cases that failed in an earlier run of this study.
 
     Returns:
         The :class:`~webmbs.studies.table.StudyTable` of every case.
+
+    Raises:
+        InputError: a bad argument, a folder holding another study, or a folder that
+            cannot take :data:`ROOM` bytes.
     """
     fn = as_case_function(case_function)
-    if not isinstance(design, Design):
-        raise InputError(f"'design' must be a Design (got {type(design).__name__})")
-    if fixed is None:
-        fixed = {}
-    if not isinstance(fixed, Mapping) or not all(isinstance(k, str) for k in fixed):
-        raise InputError(f"'fixed' must map argument names to values (got {fixed!r})")
-    fixed = dict(fixed)
-    scheduler = _check_scheduler(scheduler)
-    if n_workers is not None:
-        n_workers = v.integer_at_least("n_workers", n_workers, 1)
-        if scheduler is not None:
-            raise InputError(
-                f"'n_workers' applies to the local cluster only (got n_workers={n_workers} "
-                f"with scheduler {scheduler!r})"
-            )
-    for name, flag in (("progress", progress), ("retry_failed", retry_failed)):
-        if not isinstance(flag, bool):
-            raise InputError(f"'{name}' must be True or False (got {flag!r})")
-    check_arguments(fn, design.names, fixed)
-    declared = case_metrics(fn)
-    seeded = accepts_seed(fn)
-    name = case_name(fn)
-
-    out = Path(out_dir)
-    cases_dir = out / "cases"
-    make_folder(cases_dir, "the study's 'out_dir' cases folder")
-    fingerprint = study_fingerprint(design, name, fixed)
-    _check_out_dir(out, fingerprint)
-    check_room(out)
-    records = load_records(cases_dir, design)
-    if retry_failed:
-        records = {k: r for k, r in records.items() if r.ok}
-
-    def table() -> StudyTable:
-        recs = tuple(records.values())
-        return StudyTable(design, recs, metric_columns(declared, recs), name, fixed)
-
-    table().write(out)
-    pending = [c for c in design.cases if c.case_id not in records]
+    fixed, scheduler, n_workers = _check_options(
+        design, fixed, scheduler, n_workers, progress, retry_failed
+    )
+    study = _open_study(fn, design, fixed, Path(out_dir), retry_failed)
+    study.write_table()
+    pending = [c for c in design.cases if c.case_id not in study.records]
     bar = ProgressBar(len(design), enabled=progress)
 
     def count() -> None:
-        failed = sum(not r.ok for r in records.values())
-        bar.update(len(records) - failed, failed)
+        bar.update(*study.counts())
 
     count()
     if pending:
-        _run_pending(
-            fn,
-            design,
-            pending,
-            fixed,
-            seeded,
-            declared,
-            fingerprint,
-            scheduler,
-            n_workers,
-            records,
-            cases_dir,
-            lambda: table().write(out),
-            count,
-        )
+        _run_pending(study, pending, scheduler, n_workers, count)
     bar.close()
-    final = table()
-    final.write(out)
-    return final
+    return study.write_table()
+
+
+def _submit(client: Any, study: _Study, pending: list[Case]) -> dict[Any, tuple[Case, int | None]]:
+    """Submit every pending case; the futures with their case and seed."""
+    futures: dict[Any, tuple[Case, int | None]] = {}
+    for case in pending:
+        seed = study.design.case_seed(case.index) if study.seeded else None
+        future = client.submit(
+            evaluate_case,
+            study.fn,
+            case.case_id,
+            case.index,
+            dict(case.values),
+            study.fixed,
+            seed,
+            study.declared,
+            key=f"webmbs-study-{study.fingerprint}-{case.case_id}",
+            pure=False,
+            retries=0,
+        )
+        futures[future] = (case, seed)
+    return futures
+
+
+def _lost_case(case: Case, seed: int | None, exc: Exception) -> CaseRecord:
+    """The failed record of a case whose worker died or whose result could not be read."""
+    return CaseRecord(
+        case.case_id,
+        case.index,
+        case.values,
+        "failed",
+        {},
+        seed,
+        f"{type(exc).__name__}: {exc}",
+        _traceback.format_exc(),
+        0.0,
+        "",
+    )
 
 
 def _run_pending(
-    fn: Callable[..., Any],
-    design: Design,
-    pending: list[Any],
-    fixed: dict[str, Any],
-    seeded: bool,
-    declared: Mapping[str, Metric],
-    fingerprint: str,
+    study: _Study,
+    pending: list[Case],
     scheduler: str | None,
     n_workers: int | None,
-    records: dict[str, CaseRecord],
-    cases_dir: Path,
-    write_table: Callable[[], Any],
     count: Callable[[], None],
 ) -> None:
     """Submit the pending cases and record each as it completes."""
@@ -346,46 +420,19 @@ def _run_pending(
 
     client, cluster = _start_client(scheduler, n_workers)
     try:
-        futures: dict[Any, tuple[Any, int | None]] = {}
-        for case in pending:
-            seed = design.case_seed(case.index) if seeded else None
-            future = client.submit(
-                evaluate_case,
-                fn,
-                case.case_id,
-                case.index,
-                dict(case.values),
-                fixed,
-                seed,
-                declared,
-                key=f"webmbs-study-{fingerprint}-{case.case_id}",
-                pure=False,
-                retries=0,
-            )
-            futures[future] = (case, seed)
+        futures = _submit(client, study, pending)
         last_write = time.monotonic()
         for future in as_completed(list(futures)):
             case, seed = futures.pop(future)
             try:
                 record = future.result()
             except Exception as exc:  # the worker died (KilledWorker) or could not unpickle
-                record = CaseRecord(
-                    case.case_id,
-                    case.index,
-                    case.values,
-                    "failed",
-                    {},
-                    seed,
-                    f"{type(exc).__name__}: {exc}",
-                    _traceback.format_exc(),
-                    0.0,
-                    "",
-                )
-            record.write(cases_dir)
-            records[record.case_id] = record
+                record = _lost_case(case, seed, exc)
+            record.write(study.cases_dir)
+            study.records[record.case_id] = record
             count()
             if time.monotonic() - last_write >= TABLE_INTERVAL:
-                write_table()
+                study.write_table()
                 last_write = time.monotonic()
     finally:
         client.close()
