@@ -43,9 +43,7 @@ import numpy as np
 
 import webmbs as wm
 from webmbs.cli import script_args
-from webmbs.web import square_web
-from webmbs.web.reference import edge_route, reference_mesh, reference_web
-from webmbs.web.study import stability_sweep
+from webmbs.web import edge_route, reference_mesh, reference_web, square_web, stability_sweep
 
 
 @dataclasses.dataclass(frozen=True)
