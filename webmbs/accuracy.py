@@ -16,8 +16,8 @@ model's time scales (:class:`TimeScales`):
   ``omega_b`` (Gershgorin, :meth:`~webmbs.model.network.PointMassNetwork.highest_axial_frequency`)
   is at most sqrt(2) above the true omega_max, so ``omega_b h / sqrt(2) > 2.83`` is
   certainly unstable (refused), ``omega_b h > 2.83`` possibly (warned), and
-  ``omega_b h > 1.5`` errs in tension by per cents (warned; the solver module's
-  measurements, and the explicit web solver's step 1.5 / omega_b).
+  ``omega_b h > 1.5`` errs in tension by per cents (warned; the explicit web solver's
+  step 1.5 / omega_b).
   Generalised-alpha steps over the axial modes by design (numerical damping).
 * **sampling**: samples more than half the shortest slow period apart alias it (warned).
 
@@ -39,9 +39,8 @@ from webmbs.solver import SolverSettings
 REFUSE_STEPS_PER_PERIOD = 6.0
 WARN_STEPS_PER_PERIOD = 16.0
 RK44_STABILITY = 2.83  # omega h at the edge of RK4's stability on the imaginary axis
-# omega_b h beyond which RK44's tension errs by per cents: the explicit web solver's measured
-# step (WebSystem.solver, 1.5 / omega_b); on a 10 km dumbbell the tension errs by 1.1e-3 at
-# h omega = 0.63 and 1.7e-2 at 1.26 (webmbs.solver's measurements)
+# omega_b h beyond which RK44's tension errs by per cents: the explicit web solver's step
+# (WebSystem.solver, 1.5 / omega_b; the measurements are in docs/design/engine.md)
 RK44_ACCURATE = 1.5
 
 

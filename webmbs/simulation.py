@@ -182,17 +182,7 @@ class Simulation:
         built = engine.build(
             self.network, self.engine_frame, thread_law=self.solver.engine_thread_law
         )
-        monitor = self._monitor(built, warnings)
-        if progress is not None:
-            checks = monitor
-
-            def monitor(t: float, *state: Any) -> engine.Stop | None:
-                try:
-                    progress(t, duration)
-                except Exception as exc:
-                    raise CallbackError("the progress callback", t, exc) from exc
-                return checks(t, *state)
-
+        monitor = _with_progress(self._monitor(built, warnings), progress, duration)
         try:
             traj = engine.integrate(
                 built,
@@ -368,6 +358,31 @@ class Simulation:
         )
 
     def _results(self, traj: engine.Trajectory, warnings: list[str]) -> Results:
+        """The labelled results of ``traj``, with the run's metadata and ``warnings`` (and
+        the drift warning of an unforced run whose conserved quantity drifts)."""
+        entries = self._entries(traj)
+        metadata = self._metadata(traj)
+        warnings = list(warnings)
+        conservation = self._conservation(traj, entries)
+        metadata["conservation"] = None if conservation is None else asdict(conservation)
+        if conservation is not None and abs(conservation.per_orbit) > conservation.bound:
+            gain = conservation.per_orbit > 0.0
+            if gain or not np.any(self.network.damping > 0.0):
+                text = (
+                    f"the {conservation.quantity} of this unforced run drifts by "
+                    f"{conservation.per_orbit:.3g} of its scale ({conservation.scale:.3g} J) "
+                    f"per orbit, above the bound {conservation.bound:.3g}: the step may be "
+                    "too large for the motion"
+                )
+                _warnings.warn(text, AccuracyWarning, stacklevel=3)
+                warnings.append(text)
+        metadata["warnings"] = warnings
+        metadata["interrupted"] = traj.interrupted
+        return Results.from_arrays(traj.time, entries, metadata, traj.status)
+
+    def _entries(self, traj: engine.Trajectory) -> dict:
+        """The output series of ``traj`` (:func:`webmbs.results.outputs.build_outputs`), the
+        centre of mass's offset and the model's extra outputs."""
         r, vel = self.frame.to_inertial(traj.time, traj.positions, traj.velocities)
         orbit = self.model.orbit
         reference_rate = (
@@ -396,6 +411,10 @@ class Simulation:
         extra = getattr(self.model, "extra_outputs", None)
         if extra is not None:
             entries = {**entries, **extra(self.network, traj.time, entries)}
+        return entries
+
+    def _metadata(self, traj: engine.Trajectory) -> dict[str, Any]:
+        """What the results record of the model, the solver and the run."""
         metadata: dict[str, Any] = {
             "model": type(self.model).__name__,
             "model_description": repr(self.model),
@@ -415,20 +434,22 @@ class Simulation:
         }
         if not math.isfinite(traj.wall_time):
             metadata["wall_time_s"] = None
-        warnings = list(warnings)
-        conservation = self._conservation(traj, entries)
-        metadata["conservation"] = None if conservation is None else asdict(conservation)
-        if conservation is not None and abs(conservation.per_orbit) > conservation.bound:
-            gain = conservation.per_orbit > 0.0
-            if gain or not np.any(self.network.damping > 0.0):
-                text = (
-                    f"the {conservation.quantity} of this unforced run drifts by "
-                    f"{conservation.per_orbit:.3g} of its scale ({conservation.scale:.3g} J) "
-                    f"per orbit, above the bound {conservation.bound:.3g}: the step may be "
-                    "too large for the motion"
-                )
-                _warnings.warn(text, AccuracyWarning, stacklevel=3)
-                warnings.append(text)
-        metadata["warnings"] = warnings
-        metadata["interrupted"] = traj.interrupted
-        return Results.from_arrays(traj.time, entries, metadata, traj.status)
+        return metadata
+
+
+def _with_progress(
+    monitor: Monitor, progress: Callable[[float, float], None] | None, duration: float
+) -> Monitor:
+    """``monitor``, calling ``progress(t, duration)`` [s] first at every check (a failing
+    progress callback raises :class:`~webmbs.engine.callbacks.CallbackError`)."""
+    if progress is None:
+        return monitor
+
+    def with_progress(t: float, *state: Any) -> engine.Stop | None:
+        try:
+            progress(t, duration)
+        except Exception as exc:
+            raise CallbackError("the progress callback", t, exc) from exc
+        return monitor(t, *state)
+
+    return with_progress

@@ -1,29 +1,20 @@
 """Integrator settings, and the defaults each formulation uses.
 
 Exudyn integrates every model; these records only choose how. The default rule
-(:func:`default_solver`) follows measurements on this project's models
-(``webmbs bench``, ``../shared/reference/exudyn-notes.md``):
+(:func:`default_solver`), measured on this project's models (the numbers are in the engine's
+design note, ``docs/design/engine.md``):
 
-* **inertial frame:** explicit RK44 always. An implicit second-order scheme in 7e6 m
-  coordinates leaks its O(h^2) orbital error into the small libration dynamics: on a
-  20-node chain, generalised-alpha errs in psi by 0.32 deg after one orbit at h = 0.1 s and
-  0.25 deg at h = 1 s, against 1.6e-3 deg in the orbital frame at h = T/10000.
-  The step is h = 0.5 / omega_max (omega_max the highest axial frequency), capped at
-  T / 2000. Stability alone would allow h = 2.8 / omega_max, but the tension is then off by
-  per cents; on a 10 km dumbbell over 20 minutes, against h omega = 0.03, the tension errs
-  by 9e-5, 5e-4, 1.1e-3, 1.7e-2 at h omega = 0.32, 0.47, 0.63, 1.26 in the inertial frame
-  (4e-5, 2e-4, 5e-4, 1.4e-3 in the orbital frame); psi is good to 1e-7 rad in all of them.
-  (Reproduce: ``python tools/integrator_study.py``, about 6 minutes.)
-* **orbital and Hill frames:** RK44 as above when its step is at least T / 20000;
-  a stiffer tether gets generalised-alpha (spectral radius 0.8, modified Newton, sparse
-  solver) with h = T / 10000 (about 0.55 s in LEO), which steps over the axial modes with
-  numerical damping and keeps psi within a few 1e-6 rad of the Lagrangian over 3 orbits
-  (validation case libration_psi_vs_lagrangian).
-* **eccentric orbits** (e > 0.001), any frame: RK44 as in the inertial frame. In the
-  orbital frame the centre of mass then moves by about a e from the reference point and
-  generalised-alpha's Newton iterations fail and halve the step: measured on a 1 km
-  dumbbell over 2 orbits, psi errs by 0.05 deg at e = 0.01 and 0.16 deg at e = 0.1 with
-  h = T/10000 (4e-7 of the amplitude with RK44).
+* **inertial frame:** explicit RK44 always (an implicit second-order scheme in 7e6 m
+  coordinates leaks its O(h^2) orbital error into the small libration dynamics), at
+  h = 0.5 / omega_max (omega_max the highest axial frequency), capped at T / 2000:
+  stability alone would allow 2.8 / omega_max, but the tension is then off by per cents.
+* **orbital and Hill frames:** RK44 as above when its step is at least T / 20000; a stiffer
+  tether gets generalised-alpha (spectral radius 0.8, modified Newton, sparse solver) with
+  h = T / 10000 (about 0.55 s in LEO), which steps over the axial modes with numerical
+  damping (validation case libration_psi_vs_lagrangian).
+* **eccentric orbits** (e > 0.001), any frame: RK44 as in the inertial frame (in the orbital
+  frame the centre of mass moves about a e from the reference point, and generalised-alpha's
+  Newton iterations fail).
 """
 
 from __future__ import annotations
@@ -65,16 +56,14 @@ class SolverSettings:
             (a symbolic spring function, exact in every stage; numerically differentiated
             by an implicit solver), ``"active_set"`` (linear springs switched after each
             converged Newton solve, the step repeated when any switched;
-            generalised-alpha only, :mod:`webmbs.engine.slack`) or ``"auto"`` (the active
+            generalised-alpha only, :mod:`webmbs.engine.tension_law`) or ``"auto"`` (the active
             set for generalised-alpha, symbolic for RK44).
         switch_iterations: active set: how many times one step is solved again with the
             switched threads before it is accepted (>= 1).
         jacobian_every_step: generalised-alpha: compute the Newton Jacobian at the start of
             every step (True) instead of keeping it while modified Newton contracts; runs
-            with length drives or robots always do. A spinning web needs it (issue 7): its
-            stiff threads turn by omega h per step, and a Jacobian one step old made
-            modified Newton diverge on every step (contractivity ~2.7), so Exudyn wasted
-            three iterations, restarted the step and took a fresh Jacobian anyway.
+            with length drives always do. A spinning web needs it: its stiff threads turn by
+            omega h per step, and a Jacobian one step old makes modified Newton diverge.
             :meth:`webmbs.web.WebSystem.solver` sets it.
         co_rotation_rate: if given, Exudyn integrates in coordinates turning at this
             inertial rate [rad/s] about ``co_rotation_axis``
@@ -85,11 +74,8 @@ class SolverSettings:
             at t = 0 (a non-zero 3-vector) [-].
         max_cut_steps: generalised-alpha halves its step when Newton fails; the run stops
             (results so far kept) once its last ``max_cut_steps`` steps (>= 1) averaged
-            less than ``step / 64``. A collapsing net otherwise drives the step towards
-            1e-8 s: measured on the 401-node web at 25 steps per spin, whose net went slack
-            after 4965 s and crawled on at h / 2048 - h / 4096, one orbit took 448 s of
-            wall time instead of about 12; with the default 2000 the run stops at
-            t = 4971 s, 55 s into it.
+            less than ``step / 64``: a collapsing net otherwise drives the step towards
+            1e-8 s and a run takes hours.
     """
 
     method: str = "RK44"
@@ -192,9 +178,8 @@ def _clamped_threads(threads: object) -> int:
 AXIAL_STEP_FACTOR = 0.5  # h * omega_max of the default RK44 step (RK4 is stable to 2.83)
 
 
-# h * omega of a reel drum's mode, coupled once per step (measured on a 5-node chain paid
-# out against a viscous brake: h omega = 2.5 matched an RK44 run at h omega = 0.2 to 0.2 %
-# in payout rate, h omega = 10 gave a noisy exit tension, h omega = 25 went unstable)
+# h * omega of a reel drum's mode, coupled once per step: the largest that stays accurate
+# (docs/design/engine.md)
 REEL_STEP_FACTOR = 2.0
 
 NEAR_CIRCULAR = 1e-3  # eccentricity up to which the orbital frame may use the implicit solver
@@ -208,7 +193,7 @@ def default_solver(
     eccentricity: float = 0.0,
     coupling_frequency: float = 0.0,
 ) -> SolverSettings:
-    """The default integrator for a model (see the module docstring for the rule).
+    """The default integrator for a model (the rule is in the module docstring).
 
     Args:
         highest_frequency: highest axial frequency of the model [rad/s].
@@ -220,6 +205,12 @@ def default_solver(
             the integrator (a reel drum against its tether) [rad/s]; any method's step is
             kept at or below ``REEL_STEP_FACTOR / coupling_frequency`` so that the coupling
             is stable.
+
+    Returns:
+        The settings: method, step [s] and output interval [s] (a whole number of steps).
+
+    Raises:
+        InputError: an argument out of range, or a step too small to count an orbit's steps.
     """
     highest_frequency = v.non_negative("highest_frequency", highest_frequency, "rad/s")
     orbit_period = v.positive("orbit_period", orbit_period, "s")

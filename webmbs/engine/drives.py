@@ -347,7 +347,6 @@ def engine_masses(built: Any) -> tuple[np.ndarray, np.ndarray]:
 def drive_hook(built: Any, network: PointMassNetwork):
     """The pre-step hook of all drives: lengths, masses and momentum loads."""
     mbs = built.mbs
-    frame = built.frame
     touched_nodes = sorted(
         {a for rt in built.drives for a in rt.drive.anchors if a < network.n_nodes}
     )
@@ -375,37 +374,64 @@ def drive_hook(built: Any, network: PointMassNetwork):
             if reason:
                 return reason
         nodes, bodies = current_masses(built, network)
-        for i in touched_nodes:
-            mbs.SetObjectParameter(built.mass_objects[i], "mass", float(nodes[i]))
-            if built.gravity_objects:
-                mbs.SetObjectParameter(built.gravity_objects[i], "mass1", float(nodes[i]))
-        for b in touched_bodies:
-            mbs.SetObjectParameter(built.body_objects[b], "mass", float(bodies[b]))
-            if built.gravity_objects:
-                gravity = built.gravity_objects[network.n_nodes + b]
-                mbs.SetObjectParameter(gravity, "mass1", float(bodies[b]))
+        _set_masses(built, nodes, bodies, touched_nodes, touched_bodies)
         if built.frame_objects:
-            from webmbs.engine.frame_terms import frame_matrices
-
-            for i in touched_nodes:
-                obj = built.frame_objects[i]
-                stiffness, damping, load = frame_matrices(
-                    nodes[i : i + 1], built.reference[i : i + 1], frame
-                )
-                mbs.SetObjectParameter(obj, "stiffnessMatrix", stiffness)
-                mbs.SetObjectParameter(obj, "dampingMatrix", damping)
-                mbs.SetObjectParameter(obj, "forceVector", load)
+            _set_node_frame_terms(built, nodes, touched_nodes)
         if built.body_frame_objects:
-            from webmbs.engine.frame_terms import body_frame_matrices
-
-            for b in touched_bodies:
-                obj = built.body_frame_objects[b]
-                stiffness, damping, load = body_frame_matrices(
-                    float(bodies[b]), body_reference[b], frame
-                )
-                mbs.SetObjectParameter(obj, "stiffnessMatrix", stiffness)
-                mbs.SetObjectParameter(obj, "dampingMatrix", damping)
-                mbs.SetObjectParameter(obj, "forceVector", load)
+            _set_body_frame_terms(built, bodies, touched_bodies, body_reference)
         return None
 
     return hook
+
+
+def _set_masses(
+    built: Any,
+    nodes: np.ndarray,
+    bodies: np.ndarray,
+    touched_nodes: list[int],
+    touched_bodies: list[int],
+) -> None:
+    """The drives' node and body masses [kg] into the mass points, rigid bodies and their
+    gravity connectors."""
+    mbs, n_nodes = built.mbs, built.network.n_nodes
+    for i in touched_nodes:
+        mbs.SetObjectParameter(built.mass_objects[i], "mass", float(nodes[i]))
+        if built.gravity_objects:
+            mbs.SetObjectParameter(built.gravity_objects[i], "mass1", float(nodes[i]))
+    for b in touched_bodies:
+        mbs.SetObjectParameter(built.body_objects[b], "mass", float(bodies[b]))
+        if built.gravity_objects:
+            gravity = built.gravity_objects[n_nodes + b]
+            mbs.SetObjectParameter(gravity, "mass1", float(bodies[b]))
+
+
+def _set_matrices(mbs: Any, obj: int, stiffness: Any, damping: Any, load: list[float]) -> None:
+    """A frame-term object's stiffness, damping and load."""
+    mbs.SetObjectParameter(obj, "stiffnessMatrix", stiffness)
+    mbs.SetObjectParameter(obj, "dampingMatrix", damping)
+    mbs.SetObjectParameter(obj, "forceVector", load)
+
+
+def _set_node_frame_terms(built: Any, nodes: np.ndarray, touched_nodes: list[int]) -> None:
+    """The frame terms of the nodes whose masses [kg] the drives changed."""
+    from webmbs.engine.frame_terms import frame_matrices
+
+    for i in touched_nodes:
+        stiffness, damping, load = frame_matrices(
+            nodes[i : i + 1], built.reference[i : i + 1], built.frame
+        )
+        _set_matrices(built.mbs, built.frame_objects[i], stiffness, damping, load)
+
+
+def _set_body_frame_terms(
+    built: Any, bodies: np.ndarray, touched_bodies: list[int], body_reference: dict
+) -> None:
+    """The frame terms of the bodies whose masses [kg] the drives changed, about their
+    nodes' reference coordinates ``body_reference`` [m]."""
+    from webmbs.engine.frame_terms import body_frame_matrices
+
+    for b in touched_bodies:
+        stiffness, damping, load = body_frame_matrices(
+            float(bodies[b]), body_reference[b], built.frame
+        )
+        _set_matrices(built.mbs, built.body_frame_objects[b], stiffness, damping, load)

@@ -13,6 +13,7 @@ from webmbs.orbits.frames import OrbitalFrame
 
 
 def sparse_matrix(triplets: list[list[float]], size: int) -> Any:
+    """A ``size`` x ``size`` Exudyn sparse matrix from (row, column, value) triplets."""
     mat = exu.MatrixContainer()
     mat.SetWithSparseMatrix(triplets, size, size, useDenseMatrix=False)
     return mat
@@ -69,9 +70,9 @@ def add_frame_terms(
     mbs: Any, nodes: list[int], masses: np.ndarray, ref: np.ndarray, frame: OrbitalFrame
 ) -> list[int]:
     """Centrifugal + Coriolis (and, for Hill, the linear gravity field): one 3-coordinate
-    ObjectGenericODE2 per node. (One object over all nodes would be exact too, but the
-    implicit solver adds its Jacobian as a dense (3n)^2 block: 92 ms per step at 400
-    nodes, against a few ms with per-node objects.)"""
+    ObjectGenericODE2 per node, for the nodes at reference coordinates ``ref`` [m] of
+    ``masses`` [kg]; returns the objects. (One object over all nodes would make the implicit
+    solver's Jacobian a dense (3n)^2 block.)"""
     objects = []
     for i, node in enumerate(nodes):
         stiffness, damping, load = frame_matrices(masses[i : i + 1], ref[i : i + 1], frame)

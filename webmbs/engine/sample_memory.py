@@ -22,9 +22,15 @@ def check_sample_memory(n_samples: int, n_nodes: int, interval: float) -> None:
 
     Each sample keeps every node's position and velocity (48 bytes a node), and assembling
     the trajectory copies them once more; so the samples may take at most half the memory
-    available. Measured (issue 7): one orbit of the 10 001-node web at the web solver's
-    100 samples per spin is 45 000 samples, 21.6 GB, and the run was killed by the
-    kernel after 45 minutes with nothing saved.
+    available (a run that does not fit is killed by the kernel with nothing saved).
+
+    Args:
+        n_samples: the samples the run will store.
+        n_nodes: the nodes of each sample.
+        interval: the output interval [s] (named in the error with one that fits).
+
+    Raises:
+        InputError: the samples would not fit.
     """
     need = float(n_samples) * n_nodes * 48.0
     have = _available_memory()
