@@ -13,13 +13,10 @@ from collections.abc import Mapping
 from typing import Any
 
 import webmbs as wm
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
-from webmbs.results.series import atomic_write
-from webmbs.viz.plotting import compare_plot
-from webmbs.web import to_trimesh
-from webmbs.web.reference import REFERENCE_PARAMETERS, square_web_system
-from webmbs.web.stability import web_stability
+from webmbs.cli import resolve_parameters, script_args
+from webmbs.results import atomic_write
+from webmbs.viz import compare_plot
+from webmbs.web import REFERENCE_PARAMETERS, square_web_system, to_trimesh, web_stability
 
 # name: (default, unit, description), SI
 PARAMETERS = {

@@ -23,15 +23,11 @@ from typing import Any
 import numpy as np
 
 import webmbs as wm
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
-from webmbs.model.bodies import RigidBody
-from webmbs.model.robots import Robot, with_robots
-from webmbs.results.series import atomic_write
+from webmbs.cli import resolve_parameters, script_args
+from webmbs.results import atomic_write
 from webmbs.units import km
-from webmbs.viz.plotting import compare_plot
-from webmbs.web import WebSystem, graph_route, to_trimesh, triangular_web
-from webmbs.web.stability import web_stability
+from webmbs.viz import compare_plot
+from webmbs.web import graph_route, to_trimesh, triangular_web, web_stability
 
 # name: (default, unit, description), SI
 PARAMETERS = {
@@ -63,12 +59,12 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
         thread_diameter=p["thread_diameter"],
         radials=p["radials"],
     )
-    web = WebSystem(
+    web = wm.WebSystem(
         wm.Orbit.circular(altitude=p["altitude"]),
         mesh,
         spin_rate=p["spin_rate"],
         corner_masses=p["daughter_mass"],
-        hub=RigidBody.disc(p["mother_mass"], p["mother_radius"], name="mother"),
+        hub=wm.RigidBody.disc(p["mother_mass"], p["mother_radius"], name="mother"),
         hub_radius=p["mother_radius"],
         damping_ratio=p["damping_ratio"],
     )
@@ -79,7 +75,7 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     start = min(
         around - set(mesh.corners), key=lambda j: np.linalg.norm(mesh.positions[j] - corner)
     )
-    robot = Robot(
+    robot = wm.Robot(
         "roby",
         p["robot_mass"],
         graph_route(mesh, start, mesh.corners[0]),
@@ -88,7 +84,7 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
         start_time=p["robot_start"],
     )
     sim = wm.Simulation(
-        with_robots(web, [robot]), frame="orbital", solver=web.solver("orbital", slack=True)
+        wm.with_robots(web, [robot]), frame="orbital", solver=web.solver("orbital", slack=True)
     )
     return sim, p["spins"] * web.spin_period
 

@@ -17,13 +17,9 @@ from collections.abc import Mapping
 from typing import Any
 
 import webmbs as wm
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
-from webmbs.model.robots import Robot, with_robots
-from webmbs.viz.plotting import compare_plot
-from webmbs.web import graph_route
-from webmbs.web.reference import REFERENCE_PARAMETERS, square_web_system
-from webmbs.web.stability import web_stability
+from webmbs.cli import resolve_parameters, script_args
+from webmbs.viz import compare_plot
+from webmbs.web import REFERENCE_PARAMETERS, graph_route, square_web_system, web_stability
 
 # name: (default, unit, description), SI
 PARAMETERS = {
@@ -51,7 +47,7 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     else:
         paths, starts = [routes[0]] * 4, [p["start_interval"] * k for k in range(4)]
     robots = [
-        Robot(
+        wm.Robot(
             f"r{k}",
             p["robot_mass"],
             paths[k],
@@ -63,7 +59,7 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     ]
     # the robots slacken the light net: the slack solver (WebSystem.solver notes)
     sim = wm.Simulation(
-        with_robots(web, robots), frame="orbital", solver=web.solver("orbital", slack=True)
+        wm.with_robots(web, robots), frame="orbital", solver=web.solver("orbital", slack=True)
     )
     return sim, p["spins"] * web.spin_period
 

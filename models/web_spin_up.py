@@ -21,15 +21,11 @@ from typing import Any
 import numpy as np
 
 import webmbs as wm
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
-from webmbs.model.bodies import RigidBody
-from webmbs.model.mmet import ConstantTorque, MotorDrive
-from webmbs.results.series import atomic_write
+from webmbs.cli import resolve_parameters, script_args
+from webmbs.results import atomic_write
 from webmbs.units import km
-from webmbs.viz.figures import write_standard_figures
-from webmbs.viz.plotting import compare_plot
-from webmbs.web import WebSystem, square_web, to_trimesh
+from webmbs.viz import compare_plot, write_standard_figures
+from webmbs.web import square_web, to_trimesh
 
 # name: (default, unit, description), SI
 PARAMETERS = {
@@ -52,7 +48,7 @@ PARAMETERS = {
 QUICK = {"divisions": 4, "torque": 16.0, "motor_time": 10.0, "duration": 20.0}
 
 
-def spin_up_web(p: Mapping[str, Any]) -> WebSystem:
+def spin_up_web(p: Mapping[str, Any]) -> wm.WebSystem:
     """The web of the parameters ``p``, at rest."""
     mesh = square_web(
         p["side"],
@@ -62,18 +58,18 @@ def spin_up_web(p: Mapping[str, Any]) -> WebSystem:
         corner_tethers=True,
     )
     if p["boom_length"] > 0.0:
-        hub = RigidBody.disc_with_booms(
+        hub = wm.RigidBody.disc_with_booms(
             p["hub_mass"], p["hub_radius"], p["boom_mass"], p["boom_length"]
         )
     else:  # the disc alone, the ties on its rim
-        hub = RigidBody.disc(p["hub_mass"], p["hub_radius"], name="hub")
-    drive = MotorDrive(
-        ConstantTorque(p["torque"]),
+        hub = wm.RigidBody.disc(p["hub_mass"], p["hub_radius"], name="hub")
+    drive = wm.MotorDrive(
+        wm.ConstantTorque(p["torque"]),
         counter_inertia=p["stator"],
         off_time=p["motor_time"],
         update_interval=0.01,
     )
-    return WebSystem(
+    return wm.WebSystem(
         wm.Orbit.circular(altitude=p["altitude"]),
         mesh,
         spin_rate=0.0,
