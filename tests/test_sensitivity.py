@@ -11,8 +11,8 @@ import pytest
 from webmbs.errors import InputError, UnknownResultError
 from webmbs.orbits.constants import MU_EARTH
 from webmbs.orbits.orbit import Orbit
-from webmbs.throw.error_analysis import Parameter, SensitivityTable, sensitivities
-from webmbs.throw.montecarlo import MonteCarloResult, monte_carlo
+from webmbs.throw.error_analysis import SensitivityTable, UncertainInput, sensitivities
+from webmbs.throw.montecarlo import DispersionResult, gaussian_dispersion
 from webmbs.throw.release import release_outcome, rigid_tip_state
 from webmbs.units import deg, km
 
@@ -37,9 +37,9 @@ def test_apogee_sensitivity_matches_vis_viva_derivative() -> None:
     (truncation about 1e-12; round-off about 1e-8 of a 1 m change of a 7.8e6 m apogee).
     The phase derivative vanishes by the psi -> -psi symmetry of a circular orbit."""
     params = [
-        Parameter("spin", RATE, "rad/s", sigma=1e-3 * RATE),
-        Parameter("arm", ARM, "m", sigma=10.0),
-        Parameter("psi", 0.0, "rad", sigma=1e-3),
+        UncertainInput("spin", RATE, "rad/s", sigma=1e-3 * RATE),
+        UncertainInput("arm", ARM, "m", sigma=10.0),
+        UncertainInput("psi", 0.0, "rad", sigma=1e-3),
     ]
     table = sensitivities(top_release, params, outputs=("apogee_altitude",))
     r = R0 + ARM
@@ -61,8 +61,8 @@ def test_table_rss_markdown_and_plot(tmp_path) -> None:
     """The RSS is sqrt(sum (|d| sigma)^2) (1e-12), the markdown has one row per parameter
     with its units and the total, and the bar chart is written as a PNG."""
     params = [
-        Parameter("spin", RATE, "rad/s", sigma=1e-3 * RATE),
-        Parameter("arm", ARM, "m", sigma=10.0),
+        UncertainInput("spin", RATE, "rad/s", sigma=1e-3 * RATE),
+        UncertainInput("arm", ARM, "m", sigma=10.0),
     ]
     table = sensitivities(top_release, params)
     assert isinstance(table, SensitivityTable)
@@ -91,7 +91,7 @@ def test_central_differences_are_exact_for_a_quadratic() -> None:
     def fn(x: float, y: float) -> dict[str, float]:
         return {"f": 3 * x * x + 2 * x * y, "g": y}
 
-    params = [Parameter("x", 1.5, "m", step=1e-3), Parameter("y", -2.0, "s", sigma=0.1)]
+    params = [UncertainInput("x", 1.5, "m", step=1e-3), UncertainInput("y", -2.0, "s", sigma=0.1)]
     table = sensitivities(fn, params, outputs=("f", "g"), output_units={"f": "J"})
     assert table.derivative("x", "f") == pytest.approx(6 * 1.5 + 2 * -2.0, rel=1e-9)
     assert table.derivative("y", "f") == pytest.approx(2 * 1.5, rel=1e-9)
@@ -109,10 +109,10 @@ def inclined_release(spin: float, arm: float, psi: float, alpha: float) -> dict[
 
 
 MC_PARAMS = (
-    Parameter("spin", RATE, "rad/s", sigma=1e-3 * RATE),
-    Parameter("arm", ARM, "m", sigma=20.0),
-    Parameter("psi", 0.2, "rad", sigma=1e-3),
-    Parameter("alpha", 0.0, "rad", sigma=1e-3),
+    UncertainInput("spin", RATE, "rad/s", sigma=1e-3 * RATE),
+    UncertainInput("arm", ARM, "m", sigma=20.0),
+    UncertainInput("psi", 0.2, "rad", sigma=1e-3),
+    UncertainInput("alpha", 0.0, "rad", sigma=1e-3),
 )
 
 
@@ -122,8 +122,8 @@ def test_monte_carlo_std_matches_linear_propagation() -> None:
     within 5 % (the sample std's own error is 1 / sqrt(2 n) = 1.1 %, so 5 % is a 4.5-sigma
     bound), and the mean is within 5 standard errors of the nominal value."""
     table = sensitivities(inclined_release, MC_PARAMS)
-    mc = monte_carlo(inclined_release, MC_PARAMS, n=4000, seed=7)
-    assert isinstance(mc, MonteCarloResult) and mc.n == 4000
+    mc = gaussian_dispersion(inclined_release, MC_PARAMS, n=4000, seed=7)
+    assert isinstance(mc, DispersionResult) and mc.n == 4000
     for out in ("apogee_altitude", "inclination"):
         assert mc.std(out) == pytest.approx(table.rss(out), rel=0.05)
         standard_error = mc.std(out) / math.sqrt(mc.n)
@@ -138,9 +138,9 @@ def test_monte_carlo_is_reproducible(tmp_path) -> None:
     """The same seed gives bit-identical samples; another seed different ones. Percentiles,
     summary, markdown and the histogram/scatter figure are produced; columns are read-only
     and an unknown name lists the closest ones."""
-    a = monte_carlo(inclined_release, MC_PARAMS, n=50, seed=3)
-    b = monte_carlo(inclined_release, MC_PARAMS, n=50, seed=3)
-    c = monte_carlo(inclined_release, MC_PARAMS, n=50, seed=4)
+    a = gaussian_dispersion(inclined_release, MC_PARAMS, n=50, seed=3)
+    b = gaussian_dispersion(inclined_release, MC_PARAMS, n=50, seed=3)
+    c = gaussian_dispersion(inclined_release, MC_PARAMS, n=50, seed=4)
     for name in a:
         np.testing.assert_array_equal(a[name].values, b[name].values)
     assert not np.array_equal(a["spin"].values, c["spin"].values)
@@ -164,21 +164,42 @@ def test_sensitivity_bad_inputs() -> None:
     without step, a missing output, an infinite output (an escaping payload), a Monte Carlo
     with n < 2 or no spread."""
     with pytest.raises(InputError, match="'name' must be a Python identifier"):
-        Parameter("spin rate", 1.0)
+        UncertainInput("spin rate", 1.0)
     with pytest.raises(InputError, match="'step' must be given"):
-        Parameter("alpha", 0.0, "rad")
+        UncertainInput("alpha", 0.0, "rad")
     with pytest.raises(InputError, match="'sigma' must be >= 0"):
-        Parameter("spin", 1.0, sigma=-1.0)
+        UncertainInput("spin", 1.0, sigma=-1.0)
     with pytest.raises(InputError, match="unique names"):
-        sensitivities(top_release, [Parameter("spin", RATE), Parameter("spin", RATE)])
+        sensitivities(top_release, [UncertainInput("spin", RATE), UncertainInput("spin", RATE)])
     with pytest.raises(InputError, match=r"'outputs' \['apogee'\] are not among"):
-        sensitivities(top_release, [Parameter("spin", RATE)], outputs=("apogee",))
+        sensitivities(top_release, [UncertainInput("spin", RATE)], outputs=("apogee",))
     escape_rate = (1.05 * math.sqrt(2 * MU_EARTH / (R0 + ARM)) - N0 * R0) / ARM - N0
     with pytest.raises(InputError, match="output 'apogee_altitude' must be finite"):
-        sensitivities(top_release, [Parameter("spin", escape_rate), Parameter("arm", ARM)])
+        sensitivities(
+            top_release, [UncertainInput("spin", escape_rate), UncertainInput("arm", ARM)]
+        )
     with pytest.raises(InputError, match="'n' must be an integer >= 2"):
-        monte_carlo(top_release, [Parameter("spin", RATE, sigma=1e-6)], n=1, seed=0)
+        gaussian_dispersion(top_release, [UncertainInput("spin", RATE, sigma=1e-6)], n=1, seed=0)
     with pytest.raises(InputError, match="sigma > 0"):
-        monte_carlo(top_release, [Parameter("spin", RATE)], n=10, seed=0)
+        gaussian_dispersion(top_release, [UncertainInput("spin", RATE)], n=10, seed=0)
     with pytest.raises(InputError, match="'seed' must be an integer"):
-        monte_carlo(top_release, [Parameter("spin", RATE, sigma=1e-6)], n=10, seed=1.5)
+        gaussian_dispersion(top_release, [UncertainInput("spin", RATE, sigma=1e-6)], n=10, seed=1.5)
+
+
+def test_uncertain_inputs_are_records_of_their_own_name() -> None:
+    """The release error analysis has its own names, distinct from the parameter studies'
+    (webmbs.studies.Parameter spans a range; webmbs.studies.monte_carlo draws study cases);
+    the old names stay importable as aliases of the new ones until their callers switch."""
+    import webmbs.studies
+    import webmbs.throw
+    from webmbs.throw import error_analysis, montecarlo
+
+    assert webmbs.throw.UncertainInput is not webmbs.studies.Parameter
+    assert webmbs.throw.gaussian_dispersion is not webmbs.studies.monte_carlo
+    assert error_analysis.Parameter is webmbs.throw.UncertainInput
+    assert montecarlo.monte_carlo is webmbs.throw.gaussian_dispersion
+    assert montecarlo.MonteCarloResult is webmbs.throw.DispersionResult
+    for old in ("Parameter", "monte_carlo", "MonteCarloResult"):
+        assert old not in webmbs.throw.__all__
+    with pytest.raises(InputError, match="must hold UncertainInput records"):
+        sensitivities(top_release, [webmbs.studies.Parameter("spin", "rad/s", 0.0, 1.0)])

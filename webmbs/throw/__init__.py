@@ -1,5 +1,5 @@
-"""Momentum-exchange throws: payload release, aiming, error analysis (sensitivities),
-Monte Carlo dispersion and tether sizing."""
+"""Momentum-exchange throws: payload release, aiming, error analysis (sensitivities of
+uncertain inputs), Gaussian Monte Carlo dispersion and tether sizing."""
 
 from webmbs.throw.aiming import (
     AIM_QUANTITIES,
@@ -11,17 +11,23 @@ from webmbs.throw.aiming import (
 from webmbs.throw.error_analysis import (
     DEFAULT_RELATIVE_STEP,
     ModelFn,
-    Parameter,
     SensitivityRow,
     SensitivityTable,
+    UncertainInput,
     sensitivities,
 )
+
+# Deprecated old names (webmbs.studies has a different Parameter and monte_carlo); importable
+# until models/release_error_analysis.py has switched, not part of __all__.
+from webmbs.throw.error_analysis import Parameter as Parameter
 from webmbs.throw.montecarlo import (
     ColumnSummary,
-    MonteCarloResult,
+    DispersionResult,
     SampleColumn,
-    monte_carlo,
+    gaussian_dispersion,
 )
+from webmbs.throw.montecarlo import MonteCarloResult as MonteCarloResult
+from webmbs.throw.montecarlo import monte_carlo as monte_carlo
 from webmbs.throw.release import (
     QUANTITY_UNITS,
     HangingRelease,
@@ -48,10 +54,9 @@ __all__ = [
     "QUANTITY_UNITS",
     "AimResult",
     "ColumnSummary",
+    "DispersionResult",
     "HangingRelease",
     "ModelFn",
-    "MonteCarloResult",
-    "Parameter",
     "ReleaseOutcome",
     "SampleColumn",
     "SensitivityRow",
@@ -59,13 +64,14 @@ __all__ = [
     "SpinRateAim",
     "TetherSizing",
     "TransferRequirement",
+    "UncertainInput",
     "aim_release",
     "aim_spin_rate",
+    "gaussian_dispersion",
     "hanging_release",
     "hanging_release_apogee_rise",
     "interpolated_tip_state",
     "lunar_transfer_requirement",
-    "monte_carlo",
     "perigee_speed_for_apogee",
     "release_outcome",
     "rigid_tip_state",

@@ -9,9 +9,13 @@ angle, ...). Two tools, for any model function ``fn(**parameters) -> {output: va
   point, the linear 1-sigma contribution |d output / d p| sigma_p of each parameter and their
   root-sum-square (the linearly propagated 1-sigma of the output for independent
   parameters), as a :class:`SensitivityTable`.
-- :func:`webmbs.throw.montecarlo.monte_carlo`: independent Gaussian draws of the parameters
-  (numpy ``default_rng`` with a given seed, so runs are reproducible), the outputs
-  evaluated for every draw, and their statistics, as a ``MonteCarloResult``.
+- :func:`webmbs.throw.montecarlo.gaussian_dispersion`: independent Gaussian draws of the
+  parameters (numpy ``default_rng`` with a given seed, so runs are reproducible), the outputs
+  evaluated for every draw, and their statistics, as a ``DispersionResult``.
+
+Each uncertain parameter is an :class:`UncertainInput`: a keyword of the model function with
+its nominal value, unit, 1-sigma and finite-difference step. (It is not the design variable
+:class:`webmbs.studies.Parameter`, which spans a range to sweep.)
 
 For small sigmas the two agree: the Monte Carlo standard deviation tends to the RSS of the
 table (its own sampling error is about 1 / sqrt(2 n) relative).
@@ -20,7 +24,7 @@ Central differences: d f / d p ~ (f(p + h) - f(p - h)) / (2 h), truncation error
 h^2 f''' / 6 and round-off about eps |f| / h; the default step h = 1e-6 |p| balances the two
 for functions computed to near machine precision.
 
-SI units throughout; every parameter and output carries its unit string.
+SI units throughout; every input and output carries its unit string.
 """
 
 from __future__ import annotations
@@ -35,35 +39,30 @@ from webmbs import validators as check
 from webmbs.errors import InputError
 from webmbs.throw.release import QUANTITY_UNITS
 
-#: Relative finite-difference step used when a :class:`Parameter` gives none.
+#: Relative finite-difference step used when an :class:`UncertainInput` gives none.
 DEFAULT_RELATIVE_STEP = 1e-6
 
 ModelFn = Callable[..., Mapping[str, float]]
 
 
 # ---------------------------------------------------------------------------------------------
-# Parameters
+# Uncertain inputs
 # ---------------------------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
-class Parameter:
-    """One uncertain parameter of a model function.
+class UncertainInput:
+    """One uncertain input (parameter) of a model function: a nominal value and its error.
 
-    Attributes
-    ----------
-    name:
-        The keyword the model function takes (a Python identifier).
-    nominal:
-        Nominal value, in ``unit``.
-    unit:
-        SI unit string, e.g. ``"rad/s"`` (``""`` for dimensionless).
-    sigma:
-        1-sigma of the Gaussian used by :func:`monte_carlo` and of the linear contribution in
-        :func:`sensitivities` [unit], >= 0 (0: held at nominal).
-    step:
-        Absolute finite-difference step [unit], > 0; ``None`` for the default
-        1e-6 |nominal| (or 1e-6 sigma if the nominal is 0).
+    Attributes:
+        name: The keyword the model function takes (a Python identifier).
+        nominal: Nominal value, in ``unit``.
+        unit: SI unit string, e.g. ``"rad/s"`` (``""`` for dimensionless).
+        sigma: 1-sigma [unit], >= 0 (0: held at nominal), of the Gaussian drawn by
+            :func:`webmbs.throw.montecarlo.gaussian_dispersion` and of the linear
+            contribution in :func:`sensitivities`.
+        step: Absolute finite-difference step [unit], > 0; ``None`` for the default
+            1e-6 |nominal| (or 1e-6 sigma if the nominal is 0).
     """
 
     name: str
@@ -99,16 +98,25 @@ class Parameter:
         return DEFAULT_RELATIVE_STEP * scale
 
 
-def check_parameters(parameters: Sequence[Parameter]) -> tuple[Parameter, ...]:
-    if isinstance(parameters, Parameter):
+#: Deprecated alias of :class:`UncertainInput` (the old name, which
+#: :class:`webmbs.studies.Parameter` also has); kept until its callers have switched.
+Parameter = UncertainInput
+
+
+def check_uncertain_inputs(
+    parameters: Sequence[UncertainInput] | UncertainInput,
+) -> tuple[UncertainInput, ...]:
+    """The inputs as a tuple (one record alone is accepted), refused if empty, if any is
+    not an :class:`UncertainInput` or if two share a name."""
+    if isinstance(parameters, UncertainInput):
         parameters = (parameters,)
     params = tuple(parameters)
     if not params:
-        raise InputError("'parameters' must hold at least one Parameter (got none)")
+        raise InputError("'parameters' must hold at least one UncertainInput (got none)")
     for p in params:
-        if not isinstance(p, Parameter):
+        if not isinstance(p, UncertainInput):
             raise InputError(
-                f"'parameters' must hold Parameter records (got {type(p).__name__} {p!r})"
+                f"'parameters' must hold UncertainInput records (got {type(p).__name__} {p!r})"
             )
     names = [p.name for p in params]
     duplicates = sorted({n for n in names if names.count(n) > 1})
@@ -118,6 +126,7 @@ def check_parameters(parameters: Sequence[Parameter]) -> tuple[Parameter, ...]:
 
 
 def check_outputs(outputs: Sequence[str] | str) -> tuple[str, ...]:
+    """The output names as a non-empty tuple of strings (one name alone is accepted)."""
     if isinstance(outputs, str):
         outputs = (outputs,)
     outs = tuple(outputs)
@@ -129,6 +138,8 @@ def check_outputs(outputs: Sequence[str] | str) -> tuple[str, ...]:
 def resolve_output_units(
     outputs: tuple[str, ...], output_units: Mapping[str, str] | None
 ) -> Mapping[str, str]:
+    """Output name -> unit: ``output_units`` where given, else the release quantity's unit
+    (:data:`~webmbs.throw.release.QUANTITY_UNITS`), else ``""``."""
     given = dict(output_units or {})
     units = {o: given.get(o, QUANTITY_UNITS.get(o, "")) for o in outputs}
     return MappingProxyType(units)
@@ -137,6 +148,8 @@ def resolve_output_units(
 def evaluate_model(
     fn: ModelFn, values: Mapping[str, float], outputs: tuple[str, ...], where: str
 ) -> dict[str, float]:
+    """``fn(**values)`` reduced to the floats of ``outputs``; ``where`` says which point was
+    evaluated, for the error messages."""
     result = fn(**values)
     if not isinstance(result, Mapping):
         raise InputError(
@@ -175,20 +188,15 @@ def _derivative_unit(output_unit: str, parameter_unit: str) -> str:
 class SensitivityRow:
     """d ``output`` / d ``parameter`` at the nominal point, and its 1-sigma contribution.
 
-    Attributes
-    ----------
-    parameter, parameter_unit:
-        The parameter's name and unit.
-    output, output_unit:
-        The output's name and unit.
-    nominal:
-        The parameter's nominal value [parameter_unit].
-    sigma:
-        Its 1-sigma [parameter_unit].
-    step:
-        The finite-difference step used [parameter_unit].
-    derivative:
-        (f(p + h) - f(p - h)) / (2 h) [unit].
+    Attributes:
+        parameter: The input's name.
+        parameter_unit: Its unit.
+        output: The output's name.
+        output_unit: Its unit.
+        nominal: The input's nominal value [parameter_unit].
+        sigma: Its 1-sigma [parameter_unit].
+        step: The finite-difference step used [parameter_unit].
+        derivative: (f(p + h) - f(p - h)) / (2 h) [unit].
     """
 
     parameter: str
@@ -213,30 +221,24 @@ class SensitivityRow:
 
 @dataclass(frozen=True)
 class SensitivityTable:
-    """Sensitivities of every output to every parameter (built by :func:`sensitivities`).
+    """Sensitivities of every output to every input (built by :func:`sensitivities`).
 
-    Attributes
-    ----------
-    parameters:
-        The parameters, in order.
-    outputs:
-        The output names, in order.
-    output_units:
-        Output name -> unit.
-    nominal_outputs:
-        Output name -> value at the nominal parameters.
-    rows:
-        One :class:`SensitivityRow` per (parameter, output), parameter-major.
+    Attributes:
+        parameters: The uncertain inputs, in order.
+        outputs: The output names, in order.
+        output_units: Output name -> unit.
+        nominal_outputs: Output name -> value at the nominal inputs.
+        rows: One :class:`SensitivityRow` per (input, output), input-major.
     """
 
-    parameters: tuple[Parameter, ...]
+    parameters: tuple[UncertainInput, ...]
     outputs: tuple[str, ...]
     output_units: Mapping[str, str]
     nominal_outputs: Mapping[str, float]
     rows: tuple[SensitivityRow, ...]
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "resolve_output_units", MappingProxyType(dict(self.output_units)))
+        object.__setattr__(self, "output_units", MappingProxyType(dict(self.output_units)))
         object.__setattr__(self, "nominal_outputs", MappingProxyType(dict(self.nominal_outputs)))
 
     def row(self, parameter: str, output: str) -> SensitivityRow:
@@ -311,23 +313,33 @@ class SensitivityTable:
 
 def sensitivities(
     fn: ModelFn,
-    parameters: Sequence[Parameter],
+    parameters: Sequence[UncertainInput],
     outputs: Sequence[str] = ("apogee_altitude", "inclination"),
     *,
     output_units: Mapping[str, str] | None = None,
 ) -> SensitivityTable:
     """Central finite-difference sensitivities of ``outputs`` of ``fn`` at the nominal point.
 
-    ``fn(**{p.name: value})`` returns a mapping output name -> float (other keys ignored).
-    For each parameter p (the others at nominal), d f / d p = (f(p + h) - f(p - h)) / (2 h)
-    with h = ``p.fd_step``; 2 P + 1 evaluations. ``output_units`` maps output names to units
-    (default: :data:`webmbs.throw.release.QUANTITY_UNITS` for the release quantities, else ``""``).
-    A non-finite output (e.g. the apogee of an escaping payload) raises
-    :class:`~webmbs.errors.InputError`.
+    For each input p (the others at nominal), d f / d p = (f(p + h) - f(p - h)) / (2 h)
+    with h = ``p.fd_step``; 2 P + 1 evaluations.
+
+    Args:
+        fn: ``fn(**{p.name: value})`` -> mapping output name -> float (other keys ignored).
+        parameters: The uncertain inputs (unique names).
+        outputs: The output names to differentiate.
+        output_units: Output name -> unit (default: :data:`webmbs.throw.release.QUANTITY_UNITS`
+            for the release quantities, else ``""``).
+
+    Returns:
+        The derivatives, 1-sigma contributions and their RSS per output.
+
+    Raises:
+        InputError: An invalid argument, or a non-finite output (e.g. the apogee of an
+            escaping payload).
     """
     if not callable(fn):
         raise InputError(f"'fn' must be a callable fn(**parameters) -> mapping (got {fn!r})")
-    params = check_parameters(parameters)
+    params = check_uncertain_inputs(parameters)
     outs = check_outputs(outputs)
     units = resolve_output_units(outs, output_units)
     nominal_values = {p.name: p.nominal for p in params}
@@ -373,11 +385,11 @@ def sensitivities(
 __all__ = [
     "DEFAULT_RELATIVE_STEP",
     "ModelFn",
-    "Parameter",
     "SensitivityRow",
     "SensitivityTable",
+    "UncertainInput",
     "check_outputs",
-    "check_parameters",
+    "check_uncertain_inputs",
     "evaluate_model",
     "resolve_output_units",
     "sensitivities",

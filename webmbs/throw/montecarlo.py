@@ -1,10 +1,12 @@
-"""Monte Carlo error analysis: Gaussian parameter errors propagated through a model.
+"""Monte Carlo error analysis: Gaussian input errors propagated through a model.
 
-:func:`monte_carlo` draws the parameters of :mod:`webmbs.throw.error_analysis` independently
-(numpy ``default_rng`` with a given seed, so runs are reproducible), evaluates the model for
-every draw and summarises the outputs; for small sigmas its standard deviation tends to the
-linear propagation of :func:`webmbs.throw.error_analysis.sensitivities` (its own sampling error is
-about 1 / sqrt(2 n) relative).
+:func:`gaussian_dispersion` draws the :class:`~webmbs.throw.error_analysis.UncertainInput`
+records independently (numpy ``default_rng`` with a given seed, so runs are reproducible),
+evaluates the model for every draw and summarises the dispersion of the outputs as a
+:class:`DispersionResult`; for small sigmas its standard deviation tends to the linear
+propagation of :func:`webmbs.throw.error_analysis.sensitivities` (its own sampling error is
+about 1 / sqrt(2 n) relative). It is not :func:`webmbs.studies.monte_carlo`, which draws the
+cases of a parameter study uniformly over ranges.
 """
 
 from __future__ import annotations
@@ -20,9 +22,9 @@ from webmbs import validators as check
 from webmbs.errors import InputError, UnknownResultError
 from webmbs.throw.error_analysis import (
     ModelFn,
-    Parameter,
+    UncertainInput,
     check_outputs,
-    check_parameters,
+    check_uncertain_inputs,
     evaluate_model,
     resolve_output_units,
 )
@@ -36,17 +38,12 @@ from webmbs.throw.error_analysis import (
 class SampleColumn:
     """One named column of Monte Carlo samples.
 
-    Attributes
-    ----------
-    name:
-        Parameter or output name.
-    unit:
-        Its unit.
-    role:
-        ``"input"`` (a drawn parameter) or ``"output"``.
-    values:
-        The n samples (read-only); outputs may hold ``inf`` (e.g. an escaping payload's
-        apogee), which the statistics leave out (see :attr:`n_finite`).
+    Attributes:
+        name: Input or output name.
+        unit: Its unit.
+        role: ``"input"`` (a drawn input) or ``"output"``.
+        values: The n samples (read-only); outputs may hold ``inf`` (e.g. an escaping
+            payload's apogee), which the statistics leave out (see :attr:`n_finite`).
     """
 
     name: str
@@ -95,7 +92,7 @@ class SampleColumn:
 
 @dataclass(frozen=True)
 class ColumnSummary:
-    """Statistics of one :class:`SampleColumn` (see :meth:`MonteCarloResult.summary`)."""
+    """Statistics of one :class:`SampleColumn` (see :meth:`DispersionResult.summary`)."""
 
     name: str
     unit: str
@@ -108,28 +105,22 @@ class ColumnSummary:
 
 
 @dataclass(frozen=True, eq=False)
-class MonteCarloResult(Mapping[str, SampleColumn]):
-    """Samples of a :func:`monte_carlo` run: named input and output columns with units.
+class DispersionResult(Mapping[str, SampleColumn]):
+    """Samples of a :func:`gaussian_dispersion` run: named input and output columns with units.
 
     ``result["apogee_altitude"].values`` is an output column; unknown names raise
     :class:`~webmbs.errors.UnknownResultError` listing the closest ones.
 
-    Attributes
-    ----------
-    columns:
-        Name -> :class:`SampleColumn`, inputs first (in parameter order), then outputs.
-    parameters:
-        The parameters that were drawn.
-    outputs:
-        Output names.
-    n:
-        Number of samples.
-    seed:
-        Seed of ``numpy.random.default_rng``.
+    Attributes:
+        columns: Name -> :class:`SampleColumn`, inputs first (in input order), then outputs.
+        parameters: The uncertain inputs that were drawn.
+        outputs: Output names.
+        n: Number of samples.
+        seed: Seed of ``numpy.random.default_rng``.
     """
 
     columns: Mapping[str, SampleColumn]
-    parameters: tuple[Parameter, ...]
+    parameters: tuple[UncertainInput, ...]
     outputs: tuple[str, ...]
     n: int
     seed: int
@@ -225,26 +216,40 @@ class MonteCarloResult(Mapping[str, SampleColumn]):
         return save_figure(fig, path)
 
 
-def monte_carlo(
+def gaussian_dispersion(
     fn: ModelFn,
-    parameters: Sequence[Parameter],
+    parameters: Sequence[UncertainInput],
     n: int,
     seed: int,
     outputs: Sequence[str] = ("apogee_altitude", "inclination"),
     *,
     output_units: Mapping[str, str] | None = None,
-) -> MonteCarloResult:
-    """Monte Carlo propagation of independent Gaussian parameter errors through ``fn``.
+) -> DispersionResult:
+    """Monte Carlo propagation of independent Gaussian input errors through ``fn``.
 
     Draws an (n, P) standard-normal matrix from ``numpy.random.default_rng(seed)`` (column
-    k for the k-th parameter, so the same seed and parameters give the same samples), sets
-    p_k = nominal_k + sigma_k z_k (parameters with sigma = 0 stay at nominal) and evaluates
-    ``fn(**p)`` for every draw. ``n`` >= 2 samples; ``seed`` an integer >= 0; at least one
-    parameter must have sigma > 0.
+    k for the k-th input, so the same seed and inputs give the same samples), sets
+    p_k = nominal_k + sigma_k z_k (inputs with sigma = 0 stay at nominal) and evaluates
+    ``fn(**p)`` for every draw.
+
+    Args:
+        fn: ``fn(**{p.name: value})`` -> mapping output name -> float (other keys ignored).
+        parameters: The uncertain inputs (unique names; at least one with sigma > 0).
+        n: Number of samples, >= 2.
+        seed: Seed of ``numpy.random.default_rng``, an integer >= 0.
+        outputs: The output names to collect (not reusing input names).
+        output_units: Output name -> unit (default: the release quantities' units, else
+            ``""``).
+
+    Returns:
+        The drawn inputs and the outputs as named columns with their statistics.
+
+    Raises:
+        InputError: An invalid argument or a model output that is not a real number.
     """
     if not callable(fn):
         raise InputError(f"'fn' must be a callable fn(**parameters) -> mapping (got {fn!r})")
-    params = check_parameters(parameters)
+    params = check_uncertain_inputs(parameters)
     outs = check_outputs(outputs)
     units = resolve_output_units(outs, output_units)
     n = check.integer_at_least("n", n, 2)
@@ -270,7 +275,12 @@ def monte_carlo(
     }
     for j, o in enumerate(outs):
         columns[o] = SampleColumn(o, units[o], "output", results[:, j])
-    return MonteCarloResult(columns=columns, parameters=params, outputs=outs, n=n, seed=seed)
+    return DispersionResult(columns=columns, parameters=params, outputs=outs, n=n, seed=seed)
 
 
-__all__ = ["ColumnSummary", "MonteCarloResult", "SampleColumn", "monte_carlo"]
+#: Deprecated aliases (the old names; :func:`webmbs.studies.monte_carlo` is another function),
+#: kept until their callers have switched.
+monte_carlo = gaussian_dispersion
+MonteCarloResult = DispersionResult
+
+__all__ = ["ColumnSummary", "DispersionResult", "SampleColumn", "gaussian_dispersion"]
