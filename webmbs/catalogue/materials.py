@@ -27,18 +27,12 @@ from webmbs.orbits.constants import G0
 class Material:
     """An isotropic, linearly elastic tether material (axial properties only).
 
-    Attributes
-    ----------
-    name:
-        Canonical name, e.g. ``"Kevlar 49"``.
-    density:
-        Mass density rho [kg/m^3], > 0.
-    youngs_modulus:
-        Axial Young's modulus E [Pa], > 0.
-    ultimate_strength:
-        Ultimate tensile strength sigma_u [Pa], > 0 and below E.
-    source:
-        Where the numbers come from (datasheet or paper), with any caveat.
+    Attributes:
+        name: Canonical name, e.g. ``"Kevlar 49"``.
+        density: Mass density rho [kg/m^3], > 0.
+        youngs_modulus: Axial Young's modulus E [Pa], > 0.
+        ultimate_strength: Ultimate tensile strength sigma_u [Pa], > 0 and below E.
+        source: Where the numbers come from (datasheet or paper), with any caveat.
     """
 
     name: str

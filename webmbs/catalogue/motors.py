@@ -58,25 +58,18 @@ class SpinUpEnergy(NamedTuple):
 class Motor:
     """A DC drive motor: linear torque-speed line clipped by a power limit.
 
-    Attributes
-    ----------
-    name:
-        Canonical name, e.g. ``"maxon RE 40 148867"``.
-    stall_torque:
-        Torque at zero speed Ts [N m], > 0.
-    no_load_speed:
-        Speed at which the line reaches zero torque w0 [rad/s], > 0.
-    rated_power:
-        Largest mechanical output power P [W], > 0 and <= Ts w0 / 4, the peak of the line.
-    mass:
-        Motor mass [kg], > 0 (stator and rotor, without drive electronics unless ``source``
-        says otherwise).
-    source:
-        Where the numbers come from (datasheet or paper), with any caveat.
-    efficiency:
-        Lumped electrical-to-mechanical efficiency of motor and drive [-] in (0, 1]
-        (default 1.0): electrical energy = mechanical work / efficiency. A constant, not the
-        speed-dependent copper loss of the line itself.
+    Attributes:
+        name: Canonical name, e.g. ``"maxon RE 40 148867"``.
+        stall_torque: Torque at zero speed Ts [N m], > 0.
+        no_load_speed: Speed at which the line reaches zero torque w0 [rad/s], > 0.
+        rated_power: Largest mechanical output power P [W], > 0 and <= Ts w0 / 4, the peak of the
+            line.
+        mass: Motor mass [kg], > 0 (stator and rotor, without drive electronics unless ``source``
+            says otherwise).
+        source: Where the numbers come from (datasheet or paper), with any caveat.
+        efficiency: Lumped electrical-to-mechanical efficiency of motor and drive [-] in (0, 1]
+            (default 1.0): electrical energy = mechanical work / efficiency. A constant, not the
+            speed-dependent copper loss of the line itself.
 
     Variants are made with :func:`dataclasses.replace`, which validates again.
     """

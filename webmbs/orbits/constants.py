@@ -3,17 +3,16 @@
 Every constant is a plain float in SI units (m, s, rad, m^3/s^2). :data:`EARTH` bundles the
 Earth's constants in a :class:`CentralBody` record that orbits refer to.
 
-Sources
--------
-- WGS 84: NIMA TR8350.2, *Department of Defense World Geodetic System 1984*, 3rd ed. (2000),
-  table 3.1 (defining parameters) and section 3.
-- IERS: *IERS Conventions (2010)*, IERS Technical Note 36, table 1.1.
-- EGM2008: Pavlis, Holmes, Kenyon & Factor, *J. Geophys. Res.* 117, B04406 (2012); the
-  tide-free fully normalised coefficient C20 as published with the model.
-- IAU 2012 Resolution B2 (the astronomical unit as a defined length).
-- IAU 2015 Resolution B3 (nominal solar radius).
-- IAU 2006 precession (P03, Capitaine et al. 2003): obliquity of the ecliptic at J2000.0.
-- JPL planetary ephemeris DE405 (Standish 1998): heliocentric gravitational parameter.
+Sources:
+    - WGS 84: NIMA TR8350.2, *Department of Defense World Geodetic System 1984*, 3rd ed. (2000),
+      table 3.1 (defining parameters) and section 3.
+    - IERS: *IERS Conventions (2010)*, IERS Technical Note 36, table 1.1.
+    - EGM2008: Pavlis, Holmes, Kenyon & Factor, *J. Geophys. Res.* 117, B04406 (2012); the
+      tide-free fully normalised coefficient C20 as published with the model.
+    - IAU 2012 Resolution B2 (the astronomical unit as a defined length).
+    - IAU 2015 Resolution B3 (nominal solar radius).
+    - IAU 2006 precession (P03, Capitaine et al. 2003): obliquity of the ecliptic at J2000.0.
+    - JPL planetary ephemeris DE405 (Standish 1998): heliocentric gravitational parameter.
 """
 
 from __future__ import annotations
@@ -84,18 +83,12 @@ EARTH_MOON_DISTANCE: float = 3.844e8
 class CentralBody:
     """A central attracting body: a point mass with an optional J2 oblateness term.
 
-    Attributes
-    ----------
-    name:
-        A label, e.g. ``"Earth"``.
-    mu:
-        Gravitational parameter GM [m^3/s^2], > 0.
-    radius:
-        Reference (equatorial) radius [m], > 0; orbits must keep their perigee above it.
-    j2:
-        Second zonal harmonic J2 [-] (unnormalised; 0 for a sphere).
-    rotation_rate:
-        Angular velocity of the body about its axis [rad/s].
+    Attributes:
+        name: A label, e.g. ``"Earth"``.
+        mu: Gravitational parameter GM [m^3/s^2], > 0.
+        radius: Reference (equatorial) radius [m], > 0; orbits must keep their perigee above it.
+        j2: Second zonal harmonic J2 [-] (unnormalised; 0 for a sphere).
+        rotation_rate: Angular velocity of the body about its axis [rad/s].
     """
 
     name: str

@@ -13,21 +13,17 @@ facility is in the Earth's shadow. This module gives the pieces, in plain numpy/
 - Closed forms for checks: :func:`beta_angle`, :func:`critical_beta_angle` and
   :func:`circular_shadow_fraction`.
 
-Shadow model
-------------
-Cylindrical (no penumbra): a point r is in shadow when r . s < 0 and |r - (r . s) s| < R,
-with s the unit vector to the Sun and R the body's radius (analytic-references.md, Eclipse).
-The Sun is taken to be infinitely far away; the real umbra is a cone of half-angle
-about 0.27 deg, so near a 400 km orbit the cylinder overestimates the umbra and
-underestimates the penumbra by some seconds per pass.
+Shadow model. Cylindrical (no penumbra): a point r is in shadow when r . s < 0 and
+|r - (r . s) s| < R, with s the unit vector to the Sun and R the body's radius
+(analytic-references.md, Eclipse). The Sun is taken to be infinitely far away; the real umbra
+is a cone of half-angle about 0.27 deg, so near a 400 km orbit the cylinder overestimates the
+umbra and underestimates the penumbra by some seconds per pass.
 
-Frames and time
----------------
-ECI is the J2000 mean equator and equinox (x towards the mean vernal equinox of J2000.0, z along
-the J2000 mean pole), the frame orbit elements are usually given in. :func:`sun_direction`
-can also return the mean equator and equinox *of date*, which the Almanac formulae refer to.
-Times ``t`` [s] of :class:`Eclipse` and :func:`shadow_intervals` are measured from the same
-epoch as the :class:`~webmbs.orbits.orbit.Orbit` (its t = 0).
+Frames and time. ECI is the J2000 mean equator and equinox (x towards the mean vernal equinox
+of J2000.0, z along the J2000 mean pole), the frame orbit elements are usually given in.
+:func:`sun_direction` can also return the mean equator and equinox *of date*, which the
+Almanac formulae refer to. Times ``t`` [s] of :class:`Eclipse` and :func:`shadow_intervals`
+are measured from the same epoch as the :class:`~webmbs.orbits.orbit.Orbit` (its t = 0).
 """
 
 from __future__ import annotations
@@ -234,21 +230,17 @@ def in_shadow(r: ArrayLike, sun_dir: ArrayLike, body_radius: float = R_EARTH) ->
 class Eclipse:
     """The Sun's direction and the shadowing body, to switch a solar-powered motor.
 
-    Attributes
-    ----------
-    sun_direction:
-        Unit vector to the Sun at t = 0 in the orbit's inertial frame [-]; any non-zero
-        3-vector is accepted and stored normalised as a tuple. :meth:`at` builds it from a
-        date.
-    body_radius:
-        Radius of the shadow cylinder [m], > 0 (default the Earth's equatorial radius).
-    sun_rate:
-        Angular rate [rad/s] at which the Sun direction turns about the J2000 ecliptic
-        north pole (:data:`ECLIPTIC_POLE_J2000`), eastward for a positive rate. 0 (default):
-        the direction is fixed over a run, a good approximation for runs of a few days (the
-        Sun moves about 1 deg a day). :data:`SUN_MEAN_RATE` = 2 pi / 365.2422 d: the Sun's
-        mean apparent motion, neglecting the orbit's eccentricity (the true rate varies by
-        +-3.4 %, up to 2 deg of longitude by the equation of centre).
+    Attributes:
+        sun_direction: Unit vector to the Sun at t = 0 in the orbit's inertial frame [-]; any
+            non-zero 3-vector is accepted and stored normalised as a tuple. :meth:`at` builds it
+            from a date.
+        body_radius: Radius of the shadow cylinder [m], > 0 (default the Earth's equatorial radius).
+        sun_rate: Angular rate [rad/s] at which the Sun direction turns about the J2000 ecliptic
+            north pole (:data:`ECLIPTIC_POLE_J2000`), eastward for a positive rate. 0 (default): the
+            direction is fixed over a run, a good approximation for runs of a few days (the Sun
+            moves about 1 deg a day). :data:`SUN_MEAN_RATE` = 2 pi / 365.2422 d: the Sun's mean
+            apparent motion, neglecting the orbit's eccentricity (the true rate varies by +-3.4 %,
+            up to 2 deg of longitude by the equation of centre).
 
     ``t`` in the methods is the time [s] from the orbit's epoch (t = 0).
     """

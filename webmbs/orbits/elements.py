@@ -56,24 +56,15 @@ class OsculatingElements:
     Built by :func:`elements_from_state`. The stored fields define the conic; the rest are
     derived properties. See the module docstring for the equatorial and circular conventions.
 
-    Attributes
-    ----------
-    semi_latus_rectum:
-        p = h^2 / mu [m], > 0.
-    eccentricity:
-        e [-], >= 0 (1 parabolic, > 1 hyperbolic).
-    inclination:
-        i [rad] in [0, pi].
-    raan:
-        Right ascension of the ascending node [rad] in [0, 2 pi) (0 if equatorial).
-    arg_perigee:
-        Argument of perigee [rad] in [0, 2 pi) (0 if circular).
-    true_anomaly:
-        True anomaly [rad] in [0, 2 pi).
-    mu:
-        Gravitational parameter [m^3/s^2].
-    body_radius:
-        Radius [m] the altitudes are measured from.
+    Attributes:
+        semi_latus_rectum: p = h^2 / mu [m], > 0.
+        eccentricity: e [-], >= 0 (1 parabolic, > 1 hyperbolic).
+        inclination: i [rad] in [0, pi].
+        raan: Right ascension of the ascending node [rad] in [0, 2 pi) (0 if equatorial).
+        arg_perigee: Argument of perigee [rad] in [0, 2 pi) (0 if circular).
+        true_anomaly: True anomaly [rad] in [0, 2 pi).
+        mu: Gravitational parameter [m^3/s^2].
+        body_radius: Radius [m] the altitudes are measured from.
     """
 
     semi_latus_rectum: float

@@ -10,14 +10,13 @@ Two records:
   :mod:`webmbs.orbits.elements`, re-exported here; Kepler's equation is in
   :mod:`webmbs.orbits.kepler`).
 
-Frames and conventions
-----------------------
-Inertial frame: Earth-centred inertial (ECI), x towards the vernal equinox, z along the
-rotation axis. Perifocal frame: P towards perigee, Q 90 degrees ahead in the direction of
-motion, W along the angular momentum; ``r_eci = perifocal_to_inertial() @ r_pqw`` with the
-3-1-3 sequence R3(-raan) R1(-i) R3(-arg_perigee). Orbital (LVLH / Hill) frame: x radial
-outward, z along the orbit normal h = r x v, y = z x x (along-track; equal to the velocity
-direction on a circular orbit).
+Frames and conventions. Inertial frame: Earth-centred inertial (ECI), x towards the vernal
+equinox, z along the rotation axis. Perifocal frame: P towards perigee, Q 90 degrees ahead in
+the direction of motion, W along the angular momentum;
+``r_eci = perifocal_to_inertial() @ r_pqw`` with the 3-1-3 sequence
+R3(-raan) R1(-i) R3(-arg_perigee). Orbital (LVLH / Hill) frame: x radial outward, z along the
+orbit normal h = r x v, y = z x x (along-track; equal to the velocity direction on a circular
+orbit).
 
 Degenerate cases of :func:`elements_from_state` (thresholds ``EQUATORIAL_TOLERANCE`` on sin i
 and ``CIRCULAR_TOLERANCE`` on e):
@@ -92,23 +91,15 @@ def _above_surface(name: str, altitude: float, body: CentralBody) -> None:
 class Orbit:
     """A Keplerian elliptic orbit about ``body``, with the anomaly at the epoch (t = 0).
 
-    Attributes
-    ----------
-    semi_major_axis:
-        a [m], > 0.
-    eccentricity:
-        e [-] in [0, 1). Parabolic and hyperbolic conics are rejected (use
-        :func:`elements_from_state` for an escaping payload).
-    inclination:
-        i [rad] in [0, pi].
-    raan:
-        Right ascension of the ascending node [rad].
-    arg_perigee:
-        Argument of perigee [rad].
-    true_anomaly:
-        True anomaly at the epoch [rad].
-    body:
-        The central body (default :data:`webmbs.orbits.constants.EARTH`).
+    Attributes:
+        semi_major_axis: a [m], > 0.
+        eccentricity: e [-] in [0, 1). Parabolic and hyperbolic conics are rejected (use
+            :func:`elements_from_state` for an escaping payload).
+        inclination: i [rad] in [0, pi].
+        raan: Right ascension of the ascending node [rad].
+        arg_perigee: Argument of perigee [rad].
+        true_anomaly: True anomaly at the epoch [rad].
+        body: The central body (default :data:`webmbs.orbits.constants.EARTH`).
 
     The perigee radius a (1 - e) must exceed the body's radius. Angles are stored as given
     (any finite value); :meth:`propagate` returns the true anomaly in [0, 2 pi). Variants are

@@ -77,24 +77,16 @@ class ReleaseOutcome:
     The osculating conic ``elements`` is computed from the state (not passed in), so a
     record can never disagree with its state. Build it with :func:`release_outcome`.
 
-    Attributes
-    ----------
-    time:
-        Release time [s].
-    position:
-        ECI position at release [m] (read-only 3-vector).
-    velocity:
-        ECI velocity at release [m/s] (read-only 3-vector).
-    mu:
-        Gravitational parameter of the central body [m^3/s^2].
-    body_radius:
-        Radius the altitudes are measured from [m].
-    com_velocity:
-        ECI velocity of the system's centre of mass at release [m/s], or ``None``; gives
-        :attr:`delta_v`.
-    elements:
-        The payload's :class:`~webmbs.orbits.orbit.OsculatingElements` (derived; ellipse, parabola
-        or hyperbola).
+    Attributes:
+        time: Release time [s].
+        position: ECI position at release [m] (read-only 3-vector).
+        velocity: ECI velocity at release [m/s] (read-only 3-vector).
+        mu: Gravitational parameter of the central body [m^3/s^2].
+        body_radius: Radius the altitudes are measured from [m].
+        com_velocity: ECI velocity of the system's centre of mass at release [m/s], or ``None``;
+            gives :attr:`delta_v`.
+        elements: The payload's :class:`~webmbs.orbits.orbit.OsculatingElements` (derived; ellipse,
+            parabola or hyperbola).
     """
 
     time: float
@@ -359,16 +351,11 @@ class HangingRelease:
     orbit (perigee for the upper tip, apogee for the lower tip) and the other apse,
     :attr:`far_radius`, follows from vis-viva (see :func:`hanging_release`).
 
-    Attributes
-    ----------
-    arm:
-        L [m], distance of the tip from the CoM.
-    com_radius:
-        R [m].
-    side:
-        ``"upper"`` or ``"lower"``.
-    mu:
-        [m^3/s^2].
+    Attributes:
+        arm: L [m], distance of the tip from the CoM.
+        com_radius: R [m].
+        side: ``"upper"`` or ``"lower"``.
+        mu: [m^3/s^2].
     """
 
     arm: float

@@ -70,21 +70,14 @@ class TetherSizing:
     Build it with :func:`size_tether` (the smallest area for a safety factor), or directly
     to check a chosen area (its :attr:`safety_factor` is then sigma_u / peak stress).
 
-    Attributes
-    ----------
-    material:
-        The tether material.
-    payload_mass:
-        m [kg] at each tip, > 0.
-    tip_speed:
-        V = Omega L [m/s] relative to the CoM, > 0.
-    arm_length:
-        L [m] from the spin axis (the facility's centre) to a tip, > 0.
-    area:
-        A [m^2] of each arm, > 0.
-    facility_inertia:
-        I_f [kg m^2] of the central facility about the spin axis, spinning with the arms
-        (the motor's counter-rotating outrigger is not included), >= 0.
+    Attributes:
+        material: The tether material.
+        payload_mass: m [kg] at each tip, > 0.
+        tip_speed: V = Omega L [m/s] relative to the CoM, > 0.
+        arm_length: L [m] from the spin axis (the facility's centre) to a tip, > 0.
+        area: A [m^2] of each arm, > 0.
+        facility_inertia: I_f [kg m^2] of the central facility about the spin axis, spinning with
+            the arms (the motor's counter-rotating outrigger is not included), >= 0.
     """
 
     material: Material
@@ -330,18 +323,12 @@ class TransferRequirement:
 
         V = omega_abs L = v_p - com_speed,   omega_abs = V / L,   psidot = omega_abs - thetadot.
 
-    Attributes
-    ----------
-    com_radius:
-        R [m].
-    arm_length:
-        L [m] from the CoM to the tip.
-    target_apogee_radius:
-        r_a [m] (centre-to-centre).
-    com_speed:
-        |v_com| [m/s], horizontal.
-    mu:
-        [m^3/s^2].
+    Attributes:
+        com_radius: R [m].
+        arm_length: L [m] from the CoM to the tip.
+        target_apogee_radius: r_a [m] (centre-to-centre).
+        com_speed: |v_com| [m/s], horizontal.
+        mu: [m^3/s^2].
     """
 
     com_radius: float
