@@ -17,7 +17,7 @@ import os
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -47,6 +47,9 @@ from webmbs.results.files import clean_stale_temporaries as clean_stale_temporar
 from webmbs.results.files import jsonable as jsonable
 from webmbs.results.files import read_header as read_header
 from webmbs.results.files import summarize as summarize
+
+if TYPE_CHECKING:
+    import xarray
 
 __all__ = ["Results", "Series"]
 
@@ -156,6 +159,35 @@ class Results(Mapping[str, Series]):
         for s in self.series.values():
             lines.append(_series_line(s.label, s.values.shape, s.description))
         return "\n".join(lines)
+
+    def to_xarray(self) -> xarray.Dataset:
+        """The run as an :class:`xarray.Dataset`, to save as netCDF or HDF5 and to slice,
+        plot and merge with xarray.
+
+        Every series is a data variable over the dimensions its axes name (``time``,
+        ``node``, ``segment``, ``body``, ``motor``, ``xyz``, ...) with ``units`` and
+        ``description`` attributes. Coordinates: ``time`` [s], the labels ``x``, ``y``, ``z``
+        of ``xyz``, every other dimension's indices, and ``node_name`` and ``body_name``
+        beside ``node`` and ``body`` when the metadata names them. The metadata become the
+        dataset's attributes; since netCDF attributes must be strings, numbers or 1-D
+        arrays, strings and numbers stay as they are and everything else (``None``,
+        booleans, lists, nested records, integers beyond 32 bits) is JSON-encoded text,
+        the attribute ``webmbs_json_attributes`` listing which (see
+        :func:`webmbs.results.dataset.metadata_from_attributes`); ``webmbs_status`` holds
+        :attr:`status`. Save with ``ds.to_netcdf(path)`` (netCDF3 through scipy) or
+        ``ds.to_netcdf(path, engine="h5netcdf")`` (HDF5); :meth:`save` (``.npz``) stays
+        the native format.
+
+        Returns:
+            The dataset.
+
+        Raises:
+            InputError: two series give one dimension different sizes, a series names
+                one dimension twice, or a series is named like a dimension.
+        """
+        from webmbs.results.dataset import to_dataset
+
+        return to_dataset(self)
 
     # Persistence ------------------------------------------------------------------------
     def save(self, path: str | os.PathLike[str]) -> Path:
