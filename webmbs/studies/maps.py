@@ -16,11 +16,13 @@ import math
 import re
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from webmbs.errors import InputError
 from webmbs.studies.checks import unknown_name
+from webmbs.studies.design import Parameter
 from webmbs.studies.table import StudyTable
 
 
@@ -57,54 +59,54 @@ def _file_name(x: str, y: str, metric: str) -> str:
     return f"{safe}.png"
 
 
-def stability_map(
-    table: StudyTable,
-    x: str,
-    y: str,
-    path: str | Path,
-    *,
-    metric: str = "stable",
-    title: str | None = None,
-) -> Path:
-    """Map ``metric`` over parameters ``x`` and ``y`` (module notes); returns the path."""
-    from webmbs.viz.plotting import plt, save_figure  # matplotlib only when plotting
-
-    check_pairs([(x, y)], table.design.names)
-    if metric not in table.metrics:
-        raise unknown_name("metric", metric, table.metrics)
-    px, py = table.design.parameter(x), table.design.parameter(y)
+def _points(
+    table: StudyTable, x: str, y: str, metric: str
+) -> dict[tuple[float, float], list[float]]:
+    """The finite ``metric`` values of the ok cases at each ``(x, y)`` point."""
     xs, ys, vals = table.column(x), table.column(y), table.column(metric)
     ok = np.array([r.ok for r in table.records], dtype=bool)
-    verdict = all(isinstance(r.metrics.get(metric), bool) for r in table.ok) and bool(table.ok)
     points: dict[tuple[float, float], list[float]] = {}
     for xi, yi, vi, good in zip(xs, ys, vals, ok, strict=True):
         if good and math.isfinite(vi):
             points.setdefault((xi, yi), []).append(vi)
-    fig, ax = plt.subplots(figsize=(6.0, 4.8))
-    if points:
-        keys = list(points)
-        mean = np.array([np.mean(points[k]) for k in keys])
-        pts = np.array(keys)
-        if verdict:
-            sc = ax.scatter(
-                pts[:, 0],
-                pts[:, 1],
-                c=mean,
-                cmap="RdYlGn",
-                vmin=0.0,
-                vmax=1.0,
-                s=60,
-                edgecolors="k",
-                linewidths=0.4,
-            )
-            label = f"fraction {metric}"
-        else:
-            sc = ax.scatter(
-                pts[:, 0], pts[:, 1], c=mean, cmap="viridis", s=60, edgecolors="k", linewidths=0.4
-            )
-            unit = table.metrics[metric].unit
-            label = f"{metric} [{unit}]" if unit else metric
-        fig.colorbar(sc, ax=ax, label=label)
+    return points
+
+
+def _draw_points(fig: Any, ax: Any, table: StudyTable, x: str, y: str, metric: str) -> None:
+    """The mean of ``metric`` at each point, coloured (a verdict: the fraction true)."""
+    verdict = all(isinstance(r.metrics.get(metric), bool) for r in table.ok) and bool(table.ok)
+    points = _points(table, x, y, metric)
+    if not points:
+        return
+    keys = list(points)
+    mean = np.array([np.mean(points[k]) for k in keys])
+    pts = np.array(keys)
+    if verdict:
+        sc = ax.scatter(
+            pts[:, 0],
+            pts[:, 1],
+            c=mean,
+            cmap="RdYlGn",
+            vmin=0.0,
+            vmax=1.0,
+            s=60,
+            edgecolors="k",
+            linewidths=0.4,
+        )
+        label = f"fraction {metric}"
+    else:
+        sc = ax.scatter(
+            pts[:, 0], pts[:, 1], c=mean, cmap="viridis", s=60, edgecolors="k", linewidths=0.4
+        )
+        unit = table.metrics[metric].unit
+        label = f"{metric} [{unit}]" if unit else metric
+    fig.colorbar(sc, ax=ax, label=label)
+
+
+def _draw_failed(ax: Any, table: StudyTable, x: str, y: str) -> None:
+    """A cross at each failed case, counted in the legend."""
+    xs, ys = table.column(x), table.column(y)
+    ok = np.array([r.ok for r in table.records], dtype=bool)
     if (~ok).any():
         ax.scatter(
             xs[~ok],
@@ -116,6 +118,10 @@ def stability_map(
             label=f"failed ({int((~ok).sum())})",
         )
         ax.legend(fontsize=8, loc="best")
+
+
+def _set_axes(ax: Any, px: Parameter, py: Parameter) -> None:
+    """Scales, limits (the ranges padded by 5 %) and labels of the parameters' axes."""
     for axis, p in (("x", px), ("y", py)):
         if p.log:
             getattr(ax, f"set_{axis}scale")("log")
@@ -126,6 +132,43 @@ def stability_map(
     ax.set_xlabel(px.header)
     ax.set_ylabel(py.header)
     ax.grid(alpha=0.3)
+
+
+def stability_map(
+    table: StudyTable,
+    x: str,
+    y: str,
+    path: str | Path,
+    *,
+    metric: str = "stable",
+    title: str | None = None,
+) -> Path:
+    """Map ``metric`` over parameters ``x`` and ``y`` (module notes).
+
+    Args:
+        table: the study's table.
+        x: the parameter along the horizontal axis.
+        y: the parameter along the vertical axis.
+        path: the PNG file to write (atomically).
+        metric: the metric the points are coloured by.
+        title: the plot's title (default: the metric, the pair and the case counts).
+
+    Returns:
+        The path written.
+
+    Raises:
+        InputError: ``x``, ``y`` or ``metric`` not in the study.
+    """
+    from webmbs.viz.plotting import plt, save_figure  # matplotlib only when plotting
+
+    check_pairs([(x, y)], table.design.names)
+    if metric not in table.metrics:
+        raise unknown_name("metric", metric, table.metrics)
+    px, py = table.design.parameter(x), table.design.parameter(y)
+    fig, ax = plt.subplots(figsize=(6.0, 4.8))
+    _draw_points(fig, ax, table, x, y, metric)
+    _draw_failed(ax, table, x, y)
+    _set_axes(ax, px, py)
     ax.set_title(
         title
         or f"{metric}: {py.name} against {px.name} ({len(table.ok)} ok, "

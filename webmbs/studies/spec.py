@@ -299,35 +299,8 @@ def load_spec(path: str | Path, *, quick: bool = False, dry: bool = True) -> Stu
 
         dry_first_case(fn, design, fixed)
 
-    maps = _table("maps", raw.get("maps", {}), MAPS_KEYS)
-    names = [p.name for p in params]
-    pairs = maps.get("pairs")
-    if pairs is not None:
-        _typed("maps.pairs", pairs, (list,), "a list of [x, y] parameter-name pairs")
-        pair_list = tuple(check_pairs(pairs, names, where="maps.pairs"))
-    else:  # every pair (none with one parameter)
-        pair_list = tuple(check_pairs(None, names))
-    declared = case_metrics(fn)
-    metric = _typed("maps.metric", maps.get("metric", "stable"), (str,), "a metric name")
-    verdict = _typed("maps.verdict", maps.get("verdict", "stable"), (str,), "a metric name")
-    if declared:
-        for where, name in (("maps.metric", metric), ("maps.verdict", verdict)):
-            if name not in declared and (where == "maps.metric" or "verdict" in maps):
-                raise unknown_name(f"metric in '{where}'", name, declared)
-        if verdict not in declared:
-            verdict = None
-    bins = _int("maps.bins", maps.get("bins", 4), 1)
-
-    out = Path(_typed("out", raw.get("out", f"out/studies/{path.stem}"), (str,), "a folder"))
-    if quick:
-        out = out.with_name(out.name + "-quick")
-    scheduler = raw.get("scheduler")
-    if scheduler is not None:
-        _typed("scheduler", scheduler, (str,), "an address like 'tcp://host:8786'")
-    workers = raw.get("workers")
-    if workers is not None:
-        workers = _int("workers", workers, 1)
-    description = _typed("description", raw.get("description", ""), (str,), "a string")
+    pair_list, metric, verdict, bins = _maps(raw.get("maps", {}), [p.name for p in params], fn)
+    out, scheduler, workers, description = _where(raw, path, quick)
     return StudySpec(
         path,
         case,
@@ -344,6 +317,49 @@ def load_spec(path: str | Path, *, quick: bool = False, dry: bool = True) -> Stu
         description,
         quick,
     )
+
+
+def _maps(
+    raw: Any, names: list[str], fn: Callable[..., Any]
+) -> tuple[tuple[tuple[str, str], ...], str, str | None, int]:
+    """The ``[maps]`` table checked: the pairs, the metric, the verdict (None: the case
+    function declares no such metric) and the bins."""
+    maps = _table("maps", raw, MAPS_KEYS)
+    pairs = maps.get("pairs")
+    if pairs is not None:
+        _typed("maps.pairs", pairs, (list,), "a list of [x, y] parameter-name pairs")
+        pair_list = tuple(check_pairs(pairs, names, where="maps.pairs"))
+    else:  # every pair (none with one parameter)
+        pair_list = tuple(check_pairs(None, names))
+    declared = case_metrics(fn)
+    metric = _typed("maps.metric", maps.get("metric", "stable"), (str,), "a metric name")
+    verdict = _typed("maps.verdict", maps.get("verdict", "stable"), (str,), "a metric name")
+    if declared:
+        for where, name in (("maps.metric", metric), ("maps.verdict", verdict)):
+            if name not in declared and (where == "maps.metric" or "verdict" in maps):
+                raise unknown_name(f"metric in '{where}'", name, declared)
+        if verdict not in declared:
+            verdict = None
+    bins = _int("maps.bins", maps.get("bins", 4), 1)
+    return pair_list, metric, verdict, bins
+
+
+def _where(
+    raw: Mapping[str, Any], path: Path, quick: bool
+) -> tuple[Path, str | None, int | None, str]:
+    """The study folder (``-quick`` appended with ``quick``), the scheduler, the local
+    workers and the description."""
+    out = Path(_typed("out", raw.get("out", f"out/studies/{path.stem}"), (str,), "a folder"))
+    if quick:
+        out = out.with_name(out.name + "-quick")
+    scheduler = raw.get("scheduler")
+    if scheduler is not None:
+        _typed("scheduler", scheduler, (str,), "an address like 'tcp://host:8786'")
+    workers = raw.get("workers")
+    if workers is not None:
+        workers = _int("workers", workers, 1)
+    description = _typed("description", raw.get("description", ""), (str,), "a string")
+    return out, scheduler, workers, description
 
 
 __all__ = ["StudySpec", "load_spec", "read_toml"]
