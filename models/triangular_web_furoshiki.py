@@ -3,10 +3,11 @@
 JAXA/ISAS's Furoshiki experiment (sounding rocket S-310-36, 2006) spread a triangular net
 from a mother spacecraft with three daughters on its corners, and a crawling robot ("Roby",
 at most 0.5 kg) moved on it. This model: a 14 m equilateral Dyneema net (0.5 mm threads,
-6 divisions per edge, radial threads from the hub to the corners), three 1 kg daughters, a
+6 divisions per edge, radial threads from the hub to every edge node), three 1 kg daughters, a
 20 kg mother as a rigid hub (a 0.3 m disc with the hub threads on its rim), spinning at
 1 rad/s on a 350 km orbit (orbital frame), pretensioned at its centrifugal equilibrium.
-The 0.5 kg robot crawls at 0.05 m/s along the grid from a node next to the hub to a corner.
+The 0.5 kg robot crawls at 0.05 m/s from the hub's neighbour nearest corner 0 to that
+corner: with the radial threads that neighbour is the edge node beside the corner.
 
 The triangular lattice does not pretension cleanly by spinning (McKenzie 2010, ch. 6): the
 threads across the corners' load go slack, so the run uses the slack web's implicit solver
@@ -36,7 +37,7 @@ PARAMETERS = {
     "divisions": (6, "-", "divisions per edge"),
     "material": ("dyneema", "-", "thread material (webmbs.catalogue.materials)"),
     "thread_diameter": (0.5e-3, "m", "thread diameter"),
-    "radials": (True, "-", "radial threads from the hub to the corners"),
+    "radials": (True, "-", "radial threads from the hub to every edge node"),
     "spin_rate": (1.0, "rad/s", "spin rate relative to the orbital frame, about the normal"),
     "daughter_mass": (1.0, "kg", "mass of each corner daughter"),
     "mother_mass": (20.0, "kg", "mother (rigid hub disc) mass"),
@@ -68,8 +69,8 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
         hub_radius=p["mother_radius"],
         damping_ratio=p["damping_ratio"],
     )
-    # the robot starts on the hub's grid neighbour nearest corner 0 (the hub node is the
-    # mother's body) and crawls the grid threads to that corner
+    # the robot starts on the hub's neighbour nearest corner 0 (the hub node is the
+    # mother's body; with radials, the edge node beside the corner) and crawls to the corner
     corner = mesh.positions[mesh.corners[0]]
     around = {int(j) for pair in mesh.threads for j in pair if mesh.hub in pair} - {mesh.hub}
     start = min(

@@ -22,6 +22,7 @@ from webmbs.exports import (
     write_snapshot,
 )
 from webmbs.exports.geometry import BOX_VERTICES, ICOSPHERE_VERTICES
+from webmbs.exports.snapshot import STYLES, Scene, draw_frame, move_frame, snapshot_figure
 from webmbs.results.series import Results
 from webmbs.units import deg, km
 
@@ -52,6 +53,123 @@ def mmet(tmp_path_factory) -> Results:
     sim, _ = script.build(resolve_parameters(script.parameters))
     res = sim.run(20.0)
     return Results.load(res.save(tmp_path_factory.mktemp("mmet") / "mmet.npz"))
+
+
+@pytest.fixture(scope="module")
+def robot_web(tmp_path_factory) -> Results:
+    """The 4 x 4 reference web (point-mass hub) with a robot crawling 3 m in from a corner
+    at 2 m/s over 1.5 s, saved and loaded back."""
+    from webmbs.web import graph_route, reference_web
+
+    web = reference_web(4)
+    route = graph_route(web.mesh, web.mesh.corners[0], web.mesh.hub)
+    model = wm.with_robots(web, [wm.Robot("crawler", 0.5, route, speed=2.0)])
+    res = wm.Simulation(model, solver=web.solver(slack=True, samples_per_spin=40)).run(1.5)
+    return Results.load(res.save(tmp_path_factory.mktemp("web") / "web.npz"))
+
+
+@pytest.fixture(scope="module")
+def rigid_hub_web(tmp_path_factory) -> Results:
+    """The 4 x 4 reference web with a rigid 10 kg hub (its threads on a 0.3 m rim)."""
+    from webmbs.web import reference_web
+
+    hub = wm.RigidBody.disc(10.0, 0.3, name="hub")
+    web = reference_web(4, hub_mass=0.0, hub=hub, hub_radius=0.3)
+    res = wm.Simulation(web, solver=web.solver(samples_per_spin=40)).run(0.5)
+    return Results.load(res.save(tmp_path_factory.mktemp("hub") / "hub.npz"))
+
+
+def _legend(fig) -> list[str]:
+    return [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+
+
+def _pixels_near(fig, ax, point, colour, half=6) -> int:
+    """How many pixels within ``half`` of the projection of 3-D ``point`` have ``colour``
+    (RGB 0-255, to within 40 a channel)."""
+    from mpl_toolkits.mplot3d import proj3d
+
+    fig.canvas.draw()
+    x, y, _ = proj3d.proj_transform(*point, ax.get_proj())
+    px, py = ax.transData.transform((x, y))
+    image = np.asarray(fig.canvas.buffer_rgba())[..., :3].astype(int)
+    row, col = round(float(image.shape[0] - py)), round(float(px))
+    window = image[row - half : row + half + 1, col - half : col + half + 1]
+    return int((np.abs(window - np.array(colour)).max(axis=-1) <= 40).sum())
+
+
+def test_snapshot_marks_the_hub_and_the_robots_apart_from_the_nodes(robot_web):
+    """The snapshot's legend names the net's nodes, the hub and the robots; each has its own
+    marker and colour, the hub is not among the net's dots, the robot sits where its series
+    puts it, and magenta (the robots') and red (the hub's) pixels are drawn there."""
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import to_rgb
+
+    from webmbs.web import reference_mesh
+
+    fig, artists = snapshot_figure(robot_web)
+    try:
+        assert _legend(fig) == ["net nodes", "hub", "robots"]
+        topo = Topology.of(robot_web)
+        assert len(artists.nodes.get_offsets()) == topo.n_nodes - 1
+        assert artists.bodies == {}
+        fills = [tuple(a.get_facecolor()[0][:3]) for a in (artists.nodes, artists.hub)]
+        fills.append(tuple(artists.robots.get_facecolor()[0][:3]))
+        assert len(set(fills)) == 3
+        scene = Scene.of(robot_web, topo, "relative", [-1])
+        (robot,) = scene.robots[-1]
+        assert np.allclose(np.array(artists.robots._offsets3d).T, [robot])
+        # the robot has left the corner node: it lies on the thread, about 3 m in
+        corner = scene.points.anchors[-1][reference_mesh(4).corners[0]]
+        crawled = robot_web["robot_arc_length_crawler"].values[-1]
+        assert crawled > 2.9
+        assert np.linalg.norm(robot - corner) == pytest.approx(crawled, rel=1e-3)
+        ax = fig.axes[0]
+        magenta = [255 * c for c in to_rgb(STYLES["robots"][2])]
+        red = [255 * c for c in to_rgb(STYLES["hub"][2])]
+        hub = scene.points.anchors[-1][scene.marks.hub_node]
+        assert _pixels_near(fig, ax, robot, magenta) >= 10
+        assert _pixels_near(fig, ax, hub, red) >= 10
+        assert _pixels_near(fig, ax, corner, magenta) == 0
+    finally:
+        plt.close(fig)
+
+
+def test_rigid_hub_and_plain_tether_snapshots(rigid_hub_web, chain, tmp_path):
+    """A rigid hub is drawn as the hub (a red square, its own legend entry) and no node is
+    taken for it; a tether has nodes only. Both write readable PNGs."""
+    import matplotlib.pyplot as plt
+
+    fig, artists = snapshot_figure(rigid_hub_web)
+    plt.close(fig)
+    assert _legend(fig) == ["net nodes", "hub (rigid body)"]
+    assert artists.hub is None and list(artists.bodies) == ["hub_body"]
+    assert len(artists.nodes.get_offsets()) == Topology.of(rigid_hub_web).n_nodes
+    fig, _ = snapshot_figure(chain)
+    plt.close(fig)
+    assert _legend(fig) == ["net nodes"]
+    for res in (rigid_hub_web, chain):
+        with Image.open(write_snapshot(res, tmp_path / "s.png")) as im:
+            assert im.format == "PNG"
+
+
+def test_animation_moves_the_robots_with_the_net(robot_web, tmp_path):
+    """The GIF's frames move every marked artist to its sample (the robot along its
+    series); a web GIF with robots is written and read back."""
+    import matplotlib.pyplot as plt
+
+    topo = Topology.of(robot_web)
+    scene = Scene.of(robot_web, topo, "relative", [0, len(robot_web.time) - 1])
+    fig = plt.figure()
+    ax = fig.add_subplot(projection="3d")
+    artists = draw_frame(ax, scene, 0)
+    move_frame(ax, artists, scene, len(robot_web.time) - 1)
+    plt.close(fig)
+    assert np.allclose(np.array(artists.robots._offsets3d).T, scene.robots[-1])
+    hub = scene.points.anchors[-1][[scene.marks.hub_node]]
+    assert np.allclose(np.array(artists.hub._offsets3d).T, hub)
+    gif = write_animation(robot_web, tmp_path / "w.gif", max_frames=3, dpi=40)
+    with Image.open(gif) as im:
+        assert im.n_frames == 3
 
 
 def test_pvd_frames_read_back_with_the_results_arrays(chain, tmp_path):

@@ -29,6 +29,10 @@ _WHERE = {
     "scene_at": "geometry",
     "write_geometry": "geometry",
     "write_snapshot": "snapshot",
+    "snapshot_figure": "snapshot",
+    "Marks": "marks",
+    "run_marks": "marks",
+    "robot_points": "marks",
     "write_animation": "animation",
 }
 

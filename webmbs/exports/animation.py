@@ -1,8 +1,9 @@
-"""A GIF of a run: the snapshot's 3-D view (:mod:`webmbs.exports.snapshot`) drawn at a
-chosen set of samples and written with matplotlib's PillowWriter (atomically: to a
-temporary file beside the target, then renamed). The axis limits and the tension colour
-scale are fixed over the whole animation, so motion and tension changes are comparable
-between frames; each frame's title gives its time [s].
+"""A GIF of a run: the snapshot's 3-D view (:mod:`webmbs.exports.snapshot`: the hub, rigid
+bodies and robots each marked, with a legend) drawn at a chosen set of samples and written
+with matplotlib's PillowWriter (atomically: to a temporary file beside the target, then
+renamed). The axis limits and the tension colour scale are fixed over the whole animation,
+so motion and tension changes are comparable between frames; each frame's title gives its
+time [s].
 """
 
 from __future__ import annotations
@@ -15,8 +16,8 @@ from matplotlib.animation import PillowWriter
 
 from webmbs import validators as v
 from webmbs.errors import InputError
-from webmbs.exports.snapshot import cube_limits, draw_frame, tension_norm
-from webmbs.exports.topology import Topology, frame_indices, frame_points
+from webmbs.exports.snapshot import Scene, draw_frame, move_frame
+from webmbs.exports.topology import Topology, frame_indices
 from webmbs.results.series import Results, atomic_path, make_folder
 from webmbs.viz.plotting import plt
 
@@ -44,9 +45,14 @@ def write_animation(
     """Write a GIF of the run; return its path.
 
     Args:
+        results: a run with its topology in the metadata (or ``topology`` given).
+        path: the ``.gif`` to write (atomically).
+        topology: the network's topology; None: the one stored in ``results``.
+        coordinates: ``"relative"`` (centre of mass, LVLH axes) or ``"inertial"`` [m].
         frames: sample indices to show; default :func:`animation_frames` (``max_frames``).
         fps: frames per second of the GIF, > 0.
         dpi: resolution (the figure is 6 x 5.2 inches).
+        title: the figure's title.
     """
     path = Path(path)
     if path.suffix.lower() != ".gif":
@@ -59,9 +65,7 @@ def write_animation(
     )
     fps = v.positive("fps", fps, "1/s")
     dpi = v.integer_at_least("dpi", dpi, 10)
-    pts = frame_points(results, topo, coordinates)
-    limits = cube_limits(np.concatenate([pts.anchors[indices], pts.bodies[indices]], axis=1))
-    norm = tension_norm(results, indices)
+    scene = Scene.of(results, topo, coordinates, indices)
     fig = plt.figure(figsize=(6.0, 5.2))
     ax = fig.add_subplot(projection="3d")
     if title:
@@ -70,18 +74,10 @@ def write_animation(
     writer = PillowWriter(fps=fps)
     try:
         with atomic_path(path) as tmp, writer.saving(fig, str(tmp), dpi):
-            lines = draw_frame(ax, results, topo, pts, indices[0], norm, limits, coordinates)
-            nodes, bodies = ax.collections[1], ax.collections[2] if topo.n_bodies else None
+            artists = draw_frame(ax, scene, indices[0])
             writer.grab_frame()
             for k in indices[1:]:  # move the artists: redrawing the axes costs 3x more
-                anchors = pts.anchors[k]
-                lines.set_segments(anchors[topo.segments])
-                if topo.n_segments:
-                    lines.set_array(np.nan_to_num(results["tension"].values[k]))
-                nodes._offsets3d = tuple(anchors[: topo.n_nodes].T)
-                if bodies is not None:
-                    bodies._offsets3d = tuple(pts.bodies[k].T)
-                ax.set_title(f"t = {results.time[k]:.6g} s", fontsize=9)
+                move_frame(ax, artists, scene, k)
                 writer.grab_frame()
     finally:
         plt.close(fig)
