@@ -8,6 +8,7 @@ import math
 import pytest
 
 from webmbs.catalogue.materials import MATERIALS, Material, circular_area, material
+from webmbs.catalogue.table import CONFIDENCE_LEVELS
 from webmbs.errors import InputError
 from webmbs.orbits.constants import G0
 
@@ -30,6 +31,25 @@ def test_entries_are_plausible_and_sourced(name: str) -> None:
     assert 1e8 < m.ultimate_strength < 1e10
     assert 0.005 < m.breaking_strain < 0.10
     assert len(m.source) > 20
+
+
+def test_confidence_is_a_field_not_prose() -> None:
+    """How far each record can be trusted is a validated field, not a word in its source:
+    the CNT yarn figures were quoted from memory of the paper (unverified), the others are
+    as cited; no source carries an UNCERTAIN marker, and the repr, which model descriptions
+    record, shows the confidence of every record that is not cited."""
+    for m in MATERIALS.values():
+        assert m.confidence in CONFIDENCE_LEVELS
+        assert "UNCERTAIN" not in m.source
+        assert ("confidence=" in repr(m)) == (m.confidence != "cited")
+    assert material("cnt").confidence == "unverified"
+    assert "confidence='unverified'" in repr(material("cnt"))
+    assert {m.name for m in MATERIALS.values() if m.confidence == "cited"} == set(REQUIRED) - {
+        "CNT yarn"
+    }
+    kevlar = material("kevlar")
+    assert repr(kevlar).endswith(f"source={kevlar.source!r})")
+    assert dataclasses.replace(kevlar, confidence="illustrative") != kevlar
 
 
 def test_datasheet_values() -> None:
@@ -123,6 +143,7 @@ def test_material_name_must_be_a_string() -> None:
         ({"ultimate_strength": 200e9}, "'ultimate_strength' must be < 'youngs_modulus'"),
         ({"source": ""}, "'source' must be a non-empty string"),
         ({"name": None}, "'name' must be a non-empty string"),
+        ({"confidence": "guessed"}, "'confidence' must be one of"),
     ],
 )
 def test_material_validation(kwargs: dict, message: str) -> None:

@@ -7,18 +7,21 @@ effective modulus); apply your own knock-down factors for knots, braiding, creep
 oxygen and temperature.
 
 Look a material up by name, case-insensitively, with :func:`material` (``material("kevlar")``);
-:data:`MATERIALS` maps the canonical names to the records and cannot be modified.
+:data:`MATERIALS` maps the canonical names to the records and cannot be modified. Each record
+says how far its numbers can be trusted in :attr:`Material.confidence` (one of
+:data:`~webmbs.catalogue.table.CONFIDENCE_LEVELS`), so a caller can refuse figures that were
+not checked against their source.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from webmbs import validators as check
-from webmbs.catalogue.table import lookup
+from webmbs.catalogue.table import check_confidence, lookup, record_repr
 from webmbs.errors import InputError
 from webmbs.orbits.constants import G0
 
@@ -33,6 +36,10 @@ class Material:
         youngs_modulus: Axial Young's modulus E [Pa], > 0.
         ultimate_strength: Ultimate tensile strength sigma_u [Pa], > 0 and below E.
         source: Where the numbers come from (datasheet or paper), with any caveat.
+        confidence: How far the numbers can be trusted: ``"cited"`` (default; as given in
+            ``source``), ``"unverified"`` (recalled from ``source``, not rechecked) or
+            ``"illustrative"``; see :data:`~webmbs.catalogue.table.CONFIDENCE_LEVELS`. The
+            repr shows it when it is not ``"cited"``.
     """
 
     name: str
@@ -40,6 +47,7 @@ class Material:
     youngs_modulus: float
     ultimate_strength: float
     source: str
+    confidence: str = field(default="cited", repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
@@ -55,9 +63,13 @@ class Material:
             )
         if not isinstance(self.source, str) or not self.source.strip():
             raise InputError(f"'source' must be a non-empty string (got {self.source!r})")
+        check_confidence(self.confidence)
         object.__setattr__(self, "density", density)
         object.__setattr__(self, "youngs_modulus", modulus)
         object.__setattr__(self, "ultimate_strength", strength)
+
+    def __repr__(self) -> str:
+        return record_repr(self)
 
     @property
     def specific_strength(self) -> float:
@@ -153,11 +165,11 @@ _TABLE: tuple[Material, ...] = (
             "Behabtu et al., 'Strong, light, multifunctional fibers of carbon nanotubes with "
             "ultrahigh conductivity', Science 339, 182-186 (2013): wet-spun CNT fibre, "
             "strength about 1.0 GPa, modulus about 120 GPa, density about 1.3 g/cm^3. "
-            "UNCERTAIN: quoted from memory and not rechecked against the paper; measured CNT "
-            "yarns scatter widely (about 0.5-4 GPa, tens to 250 GPa across processes and "
-            "gauge lengths); these are deliberately conservative, not individual-nanotube "
-            "figures."
+            "Measured CNT yarns scatter widely (about 0.5-4 GPa, tens to 250 GPa across "
+            "processes and gauge lengths); these are deliberately conservative, not "
+            "individual-nanotube figures."
         ),
+        confidence="unverified",  # quoted from memory, not rechecked against the paper
     ),
 )
 

@@ -1,16 +1,45 @@
 """Named tables (materials, motors): case- and punctuation-insensitive lookup with aliases,
-and errors that list the entries and the closest matches."""
+errors that list the entries and the closest matches, and how far a record can be trusted."""
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import re
 from collections.abc import Mapping
-from typing import TypeVar
+from typing import Any, TypeVar
 
+from webmbs import validators as check
 from webmbs.errors import InputError
 
 T = TypeVar("T")
+
+#: How far the numbers of a catalogue record can be trusted: ``"cited"`` (as given in the
+#: source it names), ``"unverified"`` (recalled from that source, not rechecked against it)
+#: or ``"illustrative"`` (round figures typical of a class, not from one source).
+CONFIDENCE_LEVELS: tuple[str, ...] = ("cited", "unverified", "illustrative")
+
+
+def check_confidence(confidence: object) -> str:
+    """``confidence``, refused unless one of :data:`CONFIDENCE_LEVELS`."""
+    return check.one_of("confidence", confidence, CONFIDENCE_LEVELS)
+
+
+def shown_fields(record: Any) -> list[dataclasses.Field[Any]]:
+    """The fields of the dataclass ``record`` a view shows: those with ``repr=True``, and a
+    ``repr=False`` field with a default only when its value differs from that default."""
+    return [
+        f
+        for f in dataclasses.fields(record)
+        if f.repr or (f.default is not dataclasses.MISSING and getattr(record, f.name) != f.default)
+    ]
+
+
+def record_repr(record: Any) -> str:
+    """The dataclass repr of ``record`` over :func:`shown_fields` (so a ``"cited"`` record
+    reads as one without a ``confidence`` field)."""
+    parts = [f"{f.name}={getattr(record, f.name)!r}" for f in shown_fields(record)]
+    return f"{type(record).__qualname__}({', '.join(parts)})"
 
 
 def normalise(name: str) -> str:
