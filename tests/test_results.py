@@ -63,3 +63,60 @@ def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):
         atomic_write(path, broken, mode="w")
     assert path.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["data.txt"]
+
+
+def test_file_names_live_in_files_and_stay_importable_from_series():
+    """The files' names moved to ``webmbs.results.files`` are the same objects in
+    ``webmbs.results.series`` and behind the lazy ``webmbs.results`` names."""
+    import webmbs.results
+    from webmbs.results import files, series
+
+    moved = [
+        "FileSummary",
+        "STALE_AFTER_S",
+        "atomic_path",
+        "atomic_write",
+        "clean_stale_temporaries",
+        "jsonable",
+        "make_folder",
+        "read_header",
+        "software_versions",
+        "summarize",
+    ]
+    for name in moved:
+        assert getattr(series, name) is getattr(files, name), name
+    for name in ("FileSummary", "read_header", "summarize", "atomic_write", "make_folder"):
+        assert getattr(webmbs.results, name) is getattr(files, name), name
+
+
+def test_outputs_come_family_by_family(dumbbell):
+    """build_outputs runs the family providers in order: the centre of mass and nodes,
+    segments, energy, strength, then each chain's attitude."""
+    from webmbs.results import outputs
+
+    kept = "build_outputs robot_states cut_segments anchor_states segment_state SegmentLaw"
+    kept += " energy_terms tether_outputs body_spin_momentum body_energy_and_momentum"
+    assert [n for n in kept.split() if not hasattr(outputs, n)] == []
+    res = wm.Simulation(dumbbell, samples_per_orbit=100).run(duration=60.0)
+    names = list(res)
+    assert names[:8] == [
+        "position",
+        "velocity",
+        "relative_position",
+        "com_position",
+        "com_velocity",
+        "R",
+        "inclination",
+        "theta",
+    ]
+    assert names[8:12] == ["segment_length", "segment_rate", "tension", "strain"]
+    assert names[12:19] == [
+        "energy",
+        "kinetic_energy",
+        "potential_energy",
+        "elastic_energy",
+        "angular_momentum",
+        "angular_momentum_normal",
+        "jacobi",
+    ]
+    assert names.index("psi") > names.index("jacobi")
