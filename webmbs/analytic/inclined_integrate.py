@@ -5,8 +5,8 @@ Lagrange equations of :func:`~webmbs.analytic.inclined.inclined_rhs`. Those coor
 singular where the centre of mass (CoM) crosses the node line (``sin theta = 0``, twice per
 orbit): once the tether has moved the osculating node off the x axis, the plane through the
 node line and the CoM swings about the node line within ~(L/R)^2 of an orbit, and an
-adaptive integrator steps across that swing with a large error (measured: energy errors of
-1e-3 of I n^2 per crossing for a 20 km tether). Within ``|sin theta| < node_window`` the
+adaptive integrator steps across that swing with a large error (the measurements are in the
+design note ``docs/design/analytic.md``). Within ``|sin theta| < node_window`` the
 integrator therefore carries the same mechanics in regular variables: the CoM position and
 velocity in ECI and the tether direction as ZY angles in an inertial frame chosen at the
 window's start with the tether along its x axis and its instantaneous rotation axis along z
@@ -26,9 +26,8 @@ angle the CoM has turned through in a window), so a long step cannot skip a wind
 5-DOF runs approach a window in stages (each stopping halfway, the last with short steps):
 a step that overshot the edge deep into the window would evaluate the 5-DOF equations near
 their singularity, and the dense output that places the event (and the state handed to the
-window) would carry errors of ~1e-11 rad/s in iotadot, an out-of-plane velocity of ~1e-5
-m/s (measured before this was done). With it an in-plane motion stays in its plane to
-rounding (iota constant to ~1e-15 rad).
+window) would carry its error into the window. With the stages an in-plane motion stays in
+its plane to rounding (iota constant to ~1e-15 rad).
 
 ``node_window = 0`` integrates the 5-DOF equations throughout, as the thesis does: exact
 for motion in the orbit plane (iota stays constant), but with out-of-plane motion each
@@ -159,9 +158,9 @@ class _Run:
         self.torqued = torque is not None or torque_vector is not None
         self.rtol, self.atol, self.margin, self.window = rtol, atol, margin, window
         # Window variables: position and velocity at the chart's R and R n scales, and a
-        # tolerance WINDOW_TOLERANCE_FACTOR tighter: at equal tolerance the Cartesian
-        # variables keep the orbit's energy and angular momentum 7x and 30x less well than
-        # (R, theta) do (measured); the windows are short, so this costs almost nothing.
+        # tolerance WINDOW_TOLERANCE_FACTOR tighter, because at equal tolerance the Cartesian
+        # variables keep the orbit's energy and angular momentum less well than (R, theta)
+        # (docs/design/analytic.md); the windows are short, so this costs almost nothing.
         factor = WINDOW_TOLERANCE_FACTOR
         self.rtol_window = max(rtol * factor, 1e-14)
         self.atol_window = atol * (self.rtol_window / rtol)

@@ -234,7 +234,7 @@ def axis_basis(axis: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class CoRotatingFrame:
-    """Engine coordinates that turn with a spinning structure (issue 7).
+    """Engine coordinates that turn with a spinning structure.
 
     The origin is ``base``'s reference point, on its circular orbit; the axes start as
     ``basis`` (columns x, y, z in ``base``'s axes at t = 0, z the spin axis) and turn at the
