@@ -46,11 +46,31 @@ def _tip_speeds(results: Results) -> tuple[np.ndarray, list[str]]:
 
 
 def write_figure_set(results: Results, folder: str | Path, title: str = "") -> list[Path]:
-    """Write the six figures of a run into ``folder``; return their paths."""
+    """Write the six figures of a tether or MMET run (module notes) into ``folder``.
+
+    Args:
+        results: the run (needs ``R``, ``theta``, ``inclination``, ``psi``, ``alpha``, their
+            rates and ``tension``).
+        folder: where the PNG files go.
+        title: prefix of every figure's title.
+
+    Returns:
+        The paths of the figures written.
+    """
     folder = Path(folder)
     t = results.time / 3600.0
-    paths = []
+    return [
+        _orbit_figure(results, t, title, folder / "orbit.png"),
+        _alpha_figure(results, t, title, folder / "alpha.png"),
+        _alpha_vs_inclination_figure(results, title, folder / "alpha_vs_inclination.png"),
+        _phase_figure(results, title, folder / "phase.png"),
+        _delta_v_figure(results, t, title, folder / "delta_v.png"),
+        _tension_figure(results, t, title, folder / "tension_stress.png"),
+    ]
 
+
+def _orbit_figure(results: Results, t: np.ndarray, title: str, path: Path) -> Path:
+    """R - R(0), theta and the inclination of the centre of mass against time [h]."""
     fig, axes = plt.subplots(3, 1, figsize=(7.5, 7), sharex=True)
     axes[0].plot(t, (results["R"].values - results["R"].values[0]) / km)
     axes[0].set_ylabel("R - R(0) [km]")
@@ -60,8 +80,11 @@ def write_figure_set(results: Results, folder: str | Path, title: str = "") -> l
     axes[2].set_ylabel("inclination [deg]")
     axes[2].set_xlabel("time [h]")
     axes[0].set_title(f"{title} centre-of-mass orbit".strip())
-    paths.append(save_figure(fig, folder / "orbit.png"))
+    return save_figure(fig, path)
 
+
+def _alpha_figure(results: Results, t: np.ndarray, title: str, path: Path) -> Path:
+    """alpha and alpha-dot against time [h]."""
     fig, axes = plt.subplots(2, 1, figsize=(7.5, 5), sharex=True)
     axes[0].plot(t, results["alpha"].values / deg)
     axes[0].set_ylabel("alpha [deg]")
@@ -69,15 +92,21 @@ def write_figure_set(results: Results, folder: str | Path, title: str = "") -> l
     axes[1].set_ylabel("alpha-dot [deg/s]")
     axes[1].set_xlabel("time [h]")
     axes[0].set_title(f"{title} out-of-plane angle".strip())
-    paths.append(save_figure(fig, folder / "alpha.png"))
+    return save_figure(fig, path)
 
+
+def _alpha_vs_inclination_figure(results: Results, title: str, path: Path) -> Path:
+    """alpha against the inclination."""
     fig, ax = plt.subplots(figsize=(5.5, 4.5))
     ax.plot(results["inclination"].values / deg, results["alpha"].values / deg, lw=0.8)
     ax.set_xlabel("inclination [deg]")
     ax.set_ylabel("alpha [deg]")
     ax.set_title(f"{title} alpha against inclination".strip())
-    paths.append(save_figure(fig, folder / "alpha_vs_inclination.png"))
+    return save_figure(fig, path)
 
+
+def _phase_figure(results: Results, title: str, path: Path) -> Path:
+    """Phase plots of psi and of alpha."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
     axes[0].plot(results["psi"].values / deg, results["psi_rate"].values / deg, lw=0.8)
     axes[0].set_xlabel("psi [deg]")
@@ -86,8 +115,11 @@ def write_figure_set(results: Results, folder: str | Path, title: str = "") -> l
     axes[1].set_xlabel("alpha [deg]")
     axes[1].set_ylabel("alpha-dot [deg/s]")
     axes[0].set_title(f"{title} phase plots".strip())
-    paths.append(save_figure(fig, folder / "phase.png"))
+    return save_figure(fig, path)
 
+
+def _delta_v_figure(results: Results, t: np.ndarray, title: str, path: Path) -> Path:
+    """Speed of the tips (or payloads) relative to the centre of mass against time [h]."""
     speeds, labels = _tip_speeds(results)
     fig, ax = plt.subplots(figsize=(7.5, 3.5))
     for k, label in enumerate(labels):
@@ -96,8 +128,11 @@ def write_figure_set(results: Results, folder: str | Path, title: str = "") -> l
     ax.set_ylabel("delta-V to the CoM [m/s]")
     ax.legend(fontsize=8)
     ax.set_title(f"{title} tip speed relative to the centre of mass".strip())
-    paths.append(save_figure(fig, folder / "delta_v.png"))
+    return save_figure(fig, path)
 
+
+def _tension_figure(results: Results, t: np.ndarray, title: str, path: Path) -> Path:
+    """Tension of every segment, and stress when the tether has a section, against time."""
     has_stress = "stress" in results
     fig, axes = plt.subplots(
         2 if has_stress else 1, 1, figsize=(7.5, 5 if has_stress else 3), sharex=True, squeeze=False
@@ -109,8 +144,7 @@ def write_figure_set(results: Results, folder: str | Path, title: str = "") -> l
         axes[1, 0].set_ylabel("stress [MPa]")
     axes[-1, 0].set_xlabel("time [h]")
     axes[0, 0].set_title(f"{title} tension of every segment".strip())
-    paths.append(save_figure(fig, folder / "tension_stress.png"))
-    return paths
+    return save_figure(fig, path)
 
 
 def _web_record(parameters: Any) -> dict[str, Any] | None:
@@ -126,11 +160,21 @@ def _web_record(parameters: Any) -> dict[str, Any] | None:
 
 
 def model_family(results: Results) -> str:
-    """``"web"``, ``"mmet"`` or ``"tether"``: which figure set fits the run.
+    """Which figure set fits the run.
 
     From ``metadata["model"]`` (``WebSystem``, ``MMET``, ``TetherSystem``) and the model's
     parameter dump; failing those, from the series (a rigid body with a motor: MMET;
-    ``psi``: tether)."""
+    ``psi``: tether).
+
+    Args:
+        results: the run.
+
+    Returns:
+        ``"web"``, ``"mmet"`` or ``"tether"``.
+
+    Raises:
+        InputError: the run is of none of these families.
+    """
     meta = results.metadata
     name = str(meta.get("model", ""))
     if name == "WebSystem" or _web_record(meta.get("parameters")) is not None:
@@ -146,7 +190,16 @@ def model_family(results: Results) -> str:
 
 
 def write_mmet_figures(results: Results, folder: str | Path, title: str = "") -> list[Path]:
-    """``spin.png``: facility spin rate, motor torque and stator rate over time."""
+    """Write ``spin.png``: facility spin rate, motor torque and stator rate over time.
+
+    Args:
+        results: an MMET run.
+        folder: where the PNG file goes.
+        title: prefix of the figure's title.
+
+    Returns:
+        The path written, or nothing if the run has none of these series.
+    """
     panels = [
         (name, label, scale)
         for name, label, scale in [
@@ -185,8 +238,18 @@ def _stacked(
 
 
 def web_metrics(results: Results) -> Results:
-    """The :func:`~webmbs.web.stability.web_stability` metrics of a web run, as series,
-    with the hub, node masses and thread areas read from the results' metadata."""
+    """The :func:`~webmbs.web.stability.web_stability` metrics of a web run, as series.
+
+    Args:
+        results: a web run; the hub, node masses and thread areas are read from its
+            metadata.
+
+    Returns:
+        The metrics' series.
+
+    Raises:
+        InputError: the metadata lack the web model's parameters or topology.
+    """
     from webmbs.web.stability import web_stability
 
     meta = results.metadata
@@ -205,12 +268,20 @@ def web_metrics(results: Results) -> Results:
 
 
 def write_web_figure_set(results: Results, folder: str | Path, title: str = "") -> list[Path]:
-    """Write the web set into ``folder``; return the paths:
+    """Write the web set into ``folder``.
 
     1. ``com_offset.png``: web centre of mass minus hub, in plane and along the normal [m];
     2. ``flatness_slack.png``: RMS distance from the best-fit plane [m] and slack fraction;
     3. ``spin_rate.png``: mean spin rate about the normal [rad/s];
     4. ``tension_stress.png``: peak thread tension [N] and, with areas, peak stress [MPa].
+
+    Args:
+        results: a web run (see :func:`web_metrics`).
+        folder: where the PNG files go.
+        title: prefix of every figure's title.
+
+    Returns:
+        The paths of the figures written.
     """
     folder = Path(folder)
     metrics = web_metrics(results)
@@ -245,8 +316,21 @@ def write_web_figure_set(results: Results, folder: str | Path, title: str = "") 
 def write_standard_figures(
     results: Results, folder: str | Path, title: str = "", family: str | None = None
 ) -> list[Path]:
-    """Write the figure set of the run's family (default :func:`model_family`) into
-    ``folder``; return the paths."""
+    """Write the figure set of the run's family into ``folder``.
+
+    Args:
+        results: the run.
+        folder: where the PNG files go.
+        title: prefix of every figure's title.
+        family: ``"tether"``, ``"mmet"`` or ``"web"``; default :func:`model_family`.
+
+    Returns:
+        The paths of the figures written.
+
+    Raises:
+        InputError: ``family`` is none of :data:`FAMILIES`, or (default) the run is of no
+            known family.
+    """
     if family is None:
         family = model_family(results)
     elif family not in FAMILIES:

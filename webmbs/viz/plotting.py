@@ -15,7 +15,15 @@ from webmbs.results.series import Series, atomic_write
 
 
 def save_figure(fig: Any, path: str | Path) -> Path:
-    """Save ``fig`` as PNG at ``path`` without ever leaving a half-written file; close it."""
+    """Save ``fig`` as PNG at ``path`` without ever leaving a half-written file; close it.
+
+    Args:
+        fig: a matplotlib figure.
+        path: the PNG file; its folder is created.
+
+    Returns:
+        ``path``.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110, bbox_inches="tight"))
@@ -31,7 +39,19 @@ def compare_plot(
     ylabel: str,
     error: tuple[Any, Any, str] | None = None,
 ) -> Path:
-    """One panel of curves ``(x, y, label)``, and an optional error panel below it."""
+    """One panel of curves, and an optional error panel below it, saved as PNG.
+
+    Args:
+        path: the PNG file.
+        title: the figure's title.
+        curves: ``(x, y, label)`` of every curve.
+        xlabel: label of the x axis.
+        ylabel: label of the curves' y axis.
+        error: ``(x, y, label)`` of the error panel, if any.
+
+    Returns:
+        ``path``.
+    """
     rows = 2 if error is not None else 1
     fig, axes = plt.subplots(rows, 1, figsize=(7.5, 3.2 * rows), sharex=True, squeeze=False)
     ax = axes[0, 0]
@@ -52,7 +72,16 @@ def compare_plot(
 
 
 def series_plot(path: str | Path, series: Sequence[Series], title: str = "") -> Path:
-    """Stacked panels of scalar or multi-column series against time in orbits or seconds."""
+    """Stacked panels of scalar or multi-column series against time [s], saved as PNG.
+
+    Args:
+        path: the PNG file.
+        series: one panel per series, labelled with its name and unit.
+        title: the figure's title.
+
+    Returns:
+        ``path``.
+    """
     fig, axes = plt.subplots(
         len(series), 1, figsize=(7.5, 2.3 * len(series)), sharex=True, squeeze=False
     )
