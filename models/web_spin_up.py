@@ -5,7 +5,7 @@ A 10 m Dyneema net with four 1 kg corner satellites starts at rest in the orbita
 1 kg booms out to 6.5 m, where the corner ties are anchored; its motor drives it with a
 constant torque against a 200 kg m^2 stator for ``motor_time``, then stops, and the web
 coasts. Set ``boom_length=0`` to tie the corners to the rim instead: the net is then
-pulled onto the hub (README, "Space-webs").
+pulled onto the hub (design note "Webs", docs/design/webs.md).
 
 The script prints the spin rate reached against impulse / inertia and the net's size, and
 writes the spin-up plot (hub rate, the corners' rate, slack threads), the web's figure

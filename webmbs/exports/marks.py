@@ -37,13 +37,13 @@ class Marks:
     robots: tuple[str, ...] = ()
 
 
-def _web_record(parameters: Any) -> dict[str, Any] | None:
+def web_record(parameters: Any) -> dict[str, Any] | None:
     """The web model's record (the dict with a ``mesh``) in a parameter dump, or None."""
     if isinstance(parameters, dict):
         if isinstance(parameters.get("mesh"), dict):
             return parameters
         for value in parameters.values():
-            found = _web_record(value)
+            found = web_record(value)
             if found is not None:
                 return found
     return None
@@ -52,7 +52,7 @@ def _web_record(parameters: Any) -> dict[str, Any] | None:
 def run_marks(results: Results, topology: Topology) -> Marks:
     """The hub and robots of ``results`` (none for a run that is not a web's)."""
     robots = tuple(name[len(ROBOT_PREFIX) :] for name in results if name.startswith(ROBOT_PREFIX))
-    record = _web_record(dict(results.metadata).get("parameters"))
+    record = web_record(dict(results.metadata).get("parameters"))
     if record is None:
         return Marks(robots=robots)
     hub = record.get("hub")
@@ -85,4 +85,4 @@ def robot_points(results: Results, marks: Marks, coordinates: str = "relative") 
     return np.einsum("tki,tnk->tni", basis, pos - com_r[:, None])
 
 
-__all__ = ["ROBOT_PREFIX", "Marks", "robot_points", "run_marks"]
+__all__ = ["ROBOT_PREFIX", "Marks", "robot_points", "run_marks", "web_record"]

@@ -22,8 +22,8 @@ are anchored at the boom tips, ``r_b`` from the centre, instead of on the rim. T
 mass and inertia belong to the hub's :class:`~webmbs.RigidBody`. A boom is what lets the
 motor spin a net up from rest: a thread from radius ``r`` gives a corner at ``R`` a moment
 arm of at most ``r``, so from a rim (``r = r_h << R``) the tension that turns the corner
-pulls it inward ~ R / r_h times harder and the net collapses onto the hub (README,
-"Space-webs"), while from a boom tip (``r_b`` close to ``R``) a short tie drags the corner
+pulls it inward ~ R / r_h times harder and the net collapses onto the hub (design note
+"Webs"), while from a boom tip (``r_b`` close to ``R``) a short tie drags the corner
 round with it.
 
 Node indices: the network's nodes are the mesh's without the hub node (mesh node k is

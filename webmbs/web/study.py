@@ -21,16 +21,10 @@ Choices made here:
 - **Solver.** By default :func:`explicit_solver`: RK44 at three times the threads' axial
   step (h omega_max = 1.5 on the Gershgorin bound; RK4 is stable to 2.83), 100 samples per
   spin: a stability study is about threads going slack, and RK44 resolves their axial
-  modes and snap loads. Measured on a 4 x 4, 20 m web (2 kg corners, 10 kg hub,
-  0.5 rad/s) with a 20 g robot crawling 10 m out at 0.5 m/s over three spins, against the
-  slack web's implicit solver (``WebSystem.solver(slack=True)``, generalised-alpha with the
-  threads' active set): largest CoM offset 0.0422 against 0.0408 m, spin rate 2e-5 apart,
-  but most threads slack at once 45 % against 20 % and peak tension 5.57 against 5.12 N
-  (the implicit solver damps the axial modes), in 23.4 s against 0.9 s. Pass
-  ``solver=lambda model: model.solver(slack=True)`` for fast CoM-offset studies. (The
-  symbolic tension-only law under generalised-alpha, before the active set, collapsed this
-  web: 90 % of the threads slack after 1.2 spins and 650 N.) ``solver`` may be fixed
-  settings or a function of the model (the step may depend on the value).
+  modes and snap loads (the implicit slack solver damps them; how the two compare is in
+  the design note "Webs"). Pass ``solver=lambda model: model.solver(slack=True)`` for fast
+  CoM-offset studies. ``solver`` may be fixed settings or a function of the model (the
+  step may depend on the value).
 - **Runs that stop early** (diverged, over-stretched, solver failure) are kept: their
   metrics are those of the samples up to the stop and their verdict is ``"stopped"``. A
   value whose web has no centrifugal equilibrium (:class:`~webmbs.web.EquilibriumError`
