@@ -2,7 +2,9 @@
 
 - ``on_config``: the nav's "Design notes" entry becomes a section of docs/design/index.md
   and every other docs/design/*.md, titled by its ``# H1``, so a note added or removed
-  never breaks the build.
+  never breaks the build; and a Markdown preprocessor turns the reST roles still found in
+  docstrings (``:class:`~webmbs.web.mesh.WebMesh` ``) into code spans (`WebMesh`), and a
+  line's closing ``::`` into ``:``, so they read as Markdown.
 - ``on_page_markdown``: fills the page's markers:
   ``<!-- validation table -->`` and the other markers of ``tools/readme_tables.py``
   (tables from docs/data/*.json, made by the same code as the README's);
@@ -23,6 +25,10 @@ import logging
 import re
 from pathlib import Path
 from types import ModuleType
+
+from markdown import Extension, Markdown
+from markdown.preprocessors import Preprocessor
+from mkdocs.plugins import event_priority
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -68,8 +74,39 @@ def design_section() -> dict:
     return {NAV_ENTRY: entries}
 
 
+# -- reST roles in docstrings --------------------------------------------------------------
+
+ROLE = re.compile(r":(?:py:)?(?:mod|class|func|meth|attr|data|exc|obj|const):`(~?)([^`]+)`")
+LITERAL = re.compile(r"(\S)::$")
+
+
+def role_to_code(match: re.Match[str]) -> str:
+    """``:class:`a.b.C` `` -> `` `a.b.C` ``; with ``~``, the last name only (as Sphinx)."""
+    tilde, target = match.groups()
+    return f"`{target.rsplit('.', 1)[-1] if tilde else target}`"
+
+
+class ReSTRoles(Preprocessor):
+    """Sphinx roles become code spans, a closing ``::`` a colon."""
+
+    def run(self, lines: list[str]) -> list[str]:
+        return [LITERAL.sub(r"\1:", ROLE.sub(role_to_code, line)) for line in lines]
+
+
+class ReSTRolesExtension(Extension):
+    """Registers :class:`ReSTRoles` before every other preprocessor."""
+
+    def extendMarkdown(self, md: Markdown) -> None:  # noqa: N802 (Markdown's name)
+        md.preprocessors.register(ReSTRoles(md), "webmbs_rest_roles", 40)
+
+
+# -- config --------------------------------------------------------------------------------
+
+
+@event_priority(100)  # before mkdocstrings reads the Markdown extensions
 def on_config(config):
-    """Replace the nav's "Design notes" entry by the section of every note on disk."""
+    """Fill the Design notes section; add the reST-role preprocessor to every page's Markdown."""
+    config.markdown_extensions.append(ReSTRolesExtension())
     nav = config.nav or []
     for i, entry in enumerate(nav):
         if isinstance(entry, dict) and NAV_ENTRY in entry:
@@ -121,7 +158,22 @@ def top_level_names() -> dict[str, str]:
                 exported = list(ast.literal_eval(node.value))
             elif isinstance(target, ast.Name) and target.id == "_LAZY":
                 source.update(ast.literal_eval(node.value))
-    return {name: source.get(name, "webmbs") for name in exported}
+    return {name: defining_module(name, source.get(name, "webmbs")) for name in exported}
+
+
+def defining_module(name: str, module: str, depth: int = 5) -> str:
+    """The module that defines ``name``, following ``from X import name`` from ``module``."""
+    parts = module.split(".")
+    path = ROOT.joinpath(*parts).with_suffix(".py")
+    if not path.is_file():
+        path = ROOT.joinpath(*parts, "__init__.py")
+    if depth == 0 or not path.is_file():
+        return module
+    for node in ast.parse(path.read_text(encoding="utf-8")).body:
+        imported = isinstance(node, ast.ImportFrom) and node.module and node.level == 0
+        if imported and any((a.asname or a.name) == name for a in node.names):
+            return defining_module(name, node.module, depth - 1)
+    return module
 
 
 def names_table() -> str:
