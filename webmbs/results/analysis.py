@@ -12,10 +12,21 @@ from webmbs.errors import InputError
 
 
 def zero_crossings(t: np.ndarray, y: np.ndarray, direction: str = "up") -> np.ndarray:
-    """Times [s] where ``y`` crosses zero (``"up"``: from below, ``"down"``, ``"both"``).
+    """Times where ``y`` crosses zero.
 
     Crossings are located by inverse quadratic interpolation through three samples (linear
     at the ends), which is exact to O(h^3) for smooth signals.
+
+    Args:
+        t: sample times [s].
+        y: the signal at ``t``.
+        direction: ``"up"`` (from below), ``"down"`` or ``"both"``.
+
+    Returns:
+        The crossing times [s].
+
+    Raises:
+        InputError: ``direction`` is none of the three.
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -46,9 +57,18 @@ def zero_crossings(t: np.ndarray, y: np.ndarray, direction: str = "up") -> np.nd
 
 
 def mean_period(t: np.ndarray, y: np.ndarray, offset: float | None = None) -> float:
-    """Mean period [s] of an oscillation from its upward crossings of its mean (or ``offset``).
+    """Mean period of an oscillation from its upward crossings of its mean.
 
-    Raises InputError if fewer than two crossings are found.
+    Args:
+        t: sample times [s].
+        y: the oscillating signal at ``t``.
+        offset: the level whose crossings count (default: the mean of ``y``).
+
+    Returns:
+        The mean period [s].
+
+    Raises:
+        InputError: fewer than two upward crossings are found.
     """
     y = np.asarray(y, dtype=float)
     centre = float(np.mean(y)) if offset is None else offset
@@ -62,14 +82,34 @@ def mean_period(t: np.ndarray, y: np.ndarray, offset: float | None = None) -> fl
 
 
 def drift_per_period(t: np.ndarray, y: np.ndarray, period: float) -> float:
-    """Slope of a least-squares line through ``y(t)``, times ``period``: the secular drift."""
+    """The secular drift of ``y`` per period: the slope of a least-squares line, times ``period``.
+
+    Args:
+        t: sample times [s].
+        y: the signal at ``t``.
+        period: the period [s].
+
+    Returns:
+        The drift per period, in the unit of ``y``.
+    """
     t = np.asarray(t, dtype=float)
     slope = np.polyfit(t - t[0], np.asarray(y, dtype=float) - y[0], 1)[0]
     return float(slope * period)
 
 
 def convergence_order(sizes: np.ndarray, errors: np.ndarray) -> float:
-    """Observed order p of errors ~ C h^p from a least-squares fit in log-log (h = sizes)."""
+    """Observed order p of errors ~ C h^p, from a least-squares fit in log-log.
+
+    Args:
+        sizes: the step sizes h.
+        errors: the error at each step size.
+
+    Returns:
+        The order p.
+
+    Raises:
+        InputError: fewer than two errors, or an error that is not positive.
+    """
     sizes = np.asarray(sizes, dtype=float)
     errors = np.asarray(errors, dtype=float)
     if len(sizes) < 2 or np.any(errors <= 0):

@@ -67,15 +67,35 @@ class FileSummary:
 
 
 def read_header(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """The JSON header of a results file (format, version, written_by, status, metadata,
-    series) without loading its arrays; checked as :meth:`Results.load` checks it."""
+    """The JSON header of a results file, without loading its arrays.
+
+    Args:
+        path: the ``.npz`` results file.
+
+    Returns:
+        ``format``, ``version``, ``written_by``, ``status``, ``metadata`` and ``series``.
+
+    Raises:
+        InputError: the file is missing, not a webmbs results file, damaged or of a newer
+            format (checked as :meth:`~webmbs.results.series.Results.load` checks it).
+    """
     with _open_results(path) as (_, header, _members):
         return header
 
 
 def summarize(path: str | os.PathLike[str]) -> FileSummary:
-    """A :class:`FileSummary` of a results file; no array is loaded (only the first and the
-    last sample time are read)."""
+    """What a results file holds, read from its headers (only the first and the last sample
+    time of the arrays are read), for ``webmbs info``.
+
+    Args:
+        path: the ``.npz`` results file.
+
+    Returns:
+        The file's summary.
+
+    Raises:
+        InputError: as :func:`read_header`.
+    """
     with _open_results(path) as (zf, header, members):
         try:
             span = _time_span(zf, members["__time__"])
@@ -281,7 +301,12 @@ def _series_line(label: str, shape: tuple[int, ...], description: str) -> str:
 
 
 def software_versions() -> dict[str, str]:
-    """Versions of webmbs, Exudyn, numpy and Python (``"not installed"`` if missing)."""
+    """Versions of webmbs, Exudyn, numpy and Python, written into every results file.
+
+    Returns:
+        ``{"webmbs": ..., "exudyn": ..., "numpy": ..., "python": ...}``, ``"not installed"``
+        for a missing package.
+    """
     from importlib import metadata
 
     out = {}
@@ -295,9 +320,16 @@ def software_versions() -> dict[str, str]:
 
 
 def jsonable(obj: Any) -> Any:
-    """A JSON-able dump of a model record: dataclasses become ``{"type": name, field:
-    value, ...}``, arrays and tuples lists, numpy scalars numbers, anything else (a
-    function) its ``repr``. Values keep the records' SI units."""
+    """A JSON-able dump of a model record, for the metadata of results files.
+
+    Args:
+        obj: a model record (dataclasses, mappings, sequences, arrays, numbers).
+
+    Returns:
+        Dataclasses as ``{"type": name, field: value, ...}``, arrays and tuples as lists,
+        numpy scalars as numbers, non-finite floats as strings, anything else (a function)
+        as its ``repr``. Values keep the records' SI units.
+    """
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         out: dict[str, Any] = {"type": type(obj).__name__}
         for f in dataclasses.fields(obj):
@@ -323,10 +355,18 @@ def atomic_write(path: str | os.PathLike[str], write: Any, mode: str = "wb") -> 
     """Call ``write(file)`` on a temporary file beside ``path``, then rename it over ``path``.
 
     A reader never sees a half-written file: on any error the temporary file is removed and
-    ``path`` is left as it was. An OS error (a read-only folder, a full disk) raises
-    :class:`~webmbs.errors.InputError` naming ``path``, the ``OSError`` chained. The file
-    gets the mode of the file it replaces, or ``0o666`` less the umask if it is new (as
-    ``open`` gives); see :func:`clean_stale_temporaries` for what a killed save leaves.
+    ``path`` is left as it was. The file gets the mode of the file it replaces, or ``0o666``
+    less the umask if it is new (as ``open`` gives); see :func:`clean_stale_temporaries`
+    for what a killed save leaves.
+
+    Args:
+        path: the file to write.
+        write: called with the open temporary file.
+        mode: the ``open`` mode (``"wb"`` or ``"w"``).
+
+    Raises:
+        InputError: an OS error (a read-only folder, a full disk), naming ``path``, the
+            ``OSError`` chained. Whatever ``write`` raises otherwise passes through.
     """
     with atomic_path(path, suffix=".tmp") as tmp, open(tmp, mode) as fh:
         write(fh)
@@ -336,10 +376,21 @@ def atomic_write(path: str | os.PathLike[str], write: Any, mode: str = "wb") -> 
 
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike[str], suffix: str | None = None) -> Iterator[Path]:
-    """Yield a temporary path beside ``path`` for a writer that needs a file name (meshio,
-    matplotlib's animation writers); on success rename it over ``path``, on any error
-    remove it and leave ``path`` as it was. The temporary name keeps ``path``'s suffix
-    (or ends in ``suffix``). OS errors and file modes as :func:`atomic_write`."""
+    """A temporary path beside ``path`` for a writer that needs a file name (meshio,
+    matplotlib's animation writers): renamed over ``path`` on success, removed on any
+    error (``path`` left as it was). File modes as :func:`atomic_write`.
+
+    Args:
+        path: the file to write.
+        suffix: the temporary name's ending (default: ``path``'s suffix, which some
+            writers read to choose the format).
+
+    Yields:
+        The temporary path.
+
+    Raises:
+        InputError: an OS error, naming ``path`` (as :func:`atomic_write`).
+    """
     path = Path(path)
     ext = path.suffix if suffix is None else suffix
     base = path.name if suffix is not None else path.stem
@@ -361,9 +412,19 @@ def atomic_path(path: str | os.PathLike[str], suffix: str | None = None) -> Iter
 
 
 def make_folder(path: str | os.PathLike[str], what: str = "'folder'") -> Path:
-    """Create the folder ``path`` (and its parents) and check that a file can be written
-    there; :class:`~webmbs.errors.InputError` naming ``what`` and the path if not (it is a
-    file, a parent is a file, the folder is read-only or full)."""
+    """Create the folder ``path`` (and its parents) and check that a file can be written there.
+
+    Args:
+        path: the folder.
+        what: how error messages name it (the caller's argument).
+
+    Returns:
+        ``path``.
+
+    Raises:
+        InputError: naming ``what`` and the path, if it is a file, a parent is a file, or
+            the folder is read-only or full.
+    """
     path = Path(path)
     blocker = next((p for p in (path, *path.parents) if p.exists()), None)
     if blocker is not None and not blocker.is_dir():
@@ -383,9 +444,9 @@ def make_folder(path: str | os.PathLike[str], what: str = "'folder'") -> Path:
 
 # Temporary files of atomic writes are named ``.NAME.webmbs-PID-XXXXXXXX.SUFFIX`` (PID: the
 # writing process). One left by a killed save is stale once its process is gone (on this
-# machine) *and* it is older than an hour: the age also protects a save in progress from
-# another machine sharing the folder. Older webmbs named them ``.NAME.npz.XXXXXXXX.tmp``;
-# those go after an hour.
+# machine) *and* it is older than STALE_AFTER_S: the age also protects a save in progress
+# from another machine sharing the folder. Legacy names ``.NAME.npz.XXXXXXXX.tmp`` are
+# stale after STALE_AFTER_S alone (docs/design/results.md).
 _TEMP_TAG = "webmbs"
 STALE_AFTER_S = 3600.0
 _TEMP_NAME = re.compile(r"\..*\.webmbs-(?P<pid>\d+)-[a-z0-9_]{8}(\.[^./]*)?")
@@ -394,9 +455,17 @@ _cleaned: set[str] = set()
 
 
 def clean_stale_temporaries(folder: str | os.PathLike[str], once: bool = False) -> list[Path]:
-    """Remove the stale temporary files of killed saves in ``folder`` (see above) and
-    return them; with ``once``, only the first time this process saves into ``folder``.
-    Never raises: a file that cannot be removed is left."""
+    """Remove the stale temporary files of killed saves in ``folder`` (see above).
+
+    Never raises: a file that cannot be removed is left.
+
+    Args:
+        folder: the folder to clean.
+        once: clean only the first time this process saves into ``folder``.
+
+    Returns:
+        The files removed.
+    """
     key = os.path.abspath(folder)
     if once and key in _cleaned:
         return []

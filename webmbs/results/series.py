@@ -122,7 +122,21 @@ class Results(Mapping[str, Series]):
         metadata: Mapping[str, Any] | None = None,
         status: str = "complete",
     ) -> Results:
-        """Build from ``{name: (values, unit, description, axes)}``."""
+        """Build from arrays.
+
+        Args:
+            time: sample times [s], shape (nt,).
+            entries: ``{name: (values, unit, description, axes)}``, time along the first axis.
+            metadata: about the run (JSON-able).
+            status: ``"complete"`` or why the run stopped early.
+
+        Returns:
+            The results.
+
+        Raises:
+            InputError: a series' axes do not name its every axis, or its first axis is
+                not the time's.
+        """
         time = np.asarray(time, dtype=float)
         series = {
             name: Series(name, unit, desc, time, np.asarray(values), tuple(axes))
@@ -191,7 +205,18 @@ class Results(Mapping[str, Series]):
 
     # Persistence ------------------------------------------------------------------------
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write to ``path`` (``.npz``) atomically; return the final path."""
+        """Write to ``path`` atomically, in the format of :mod:`webmbs.results.files`.
+
+        Args:
+            path: the file, ending in ``.npz``; its folder is created.
+
+        Returns:
+            ``path``.
+
+        Raises:
+            InputError: ``path`` does not end in ``.npz``, its folder cannot be written, or
+                an OS error while writing (naming the path).
+        """
         path = Path(path)
         if path.suffix != ".npz":
             raise InputError(f"'path' must end in .npz (got {str(path)!r})")
@@ -222,10 +247,19 @@ class Results(Mapping[str, Series]):
     def load(cls, path: str | os.PathLike[str]) -> Results:
         """Read a file written by :meth:`save` (format version 1 or 2).
 
-        Raises :class:`~webmbs.errors.InputError` naming the path if the file is missing,
-        is not a webmbs results file, is damaged (a header that does not describe its
-        arrays, an array larger than its entry holds), needs more memory than is available,
-        or was written by a newer format. Nothing in the file is run (``allow_pickle=False``).
+        Nothing in the file is run (``allow_pickle=False``).
+
+        Args:
+            path: the ``.npz`` results file.
+
+        Returns:
+            The results, with the file's metadata and status.
+
+        Raises:
+            InputError: naming the path, if the file is missing, is not a webmbs results
+                file, is damaged (a header that does not describe its arrays, an array
+                larger than its entry holds), needs more memory than is available, or was
+                written by a newer format.
         """
         with _open_results(path) as (zf, header, members):
             _check_memory(path, members)
