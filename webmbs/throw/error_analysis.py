@@ -346,33 +346,7 @@ def sensitivities(
     f0 = evaluate_model(fn, nominal_values, outs, "at the nominal parameters")
     rows: list[SensitivityRow] = []
     for p in params:
-        h = p.fd_step
-        sides = []
-        for sign in (1.0, -1.0):
-            values = dict(nominal_values)
-            values[p.name] = p.nominal + sign * h
-            sides.append(evaluate_model(fn, values, outs, f"at {p.name} = {values[p.name]!r}"))
-        for o in outs:
-            values_o = (f0[o], sides[0][o], sides[1][o])
-            if not all(math.isfinite(x) for x in values_o):
-                raise InputError(
-                    f"output '{o}' must be finite for finite differences in '{p.name}' "
-                    f"(got {values_o[1]!r}, {values_o[0]!r}, {values_o[2]!r} at "
-                    f"{p.name} = nominal +h, 0, -h); e.g. an escaping payload has an infinite "
-                    "apogee"
-                )
-            rows.append(
-                SensitivityRow(
-                    parameter=p.name,
-                    parameter_unit=p.unit,
-                    output=o,
-                    output_unit=units[o],
-                    nominal=p.nominal,
-                    sigma=p.sigma,
-                    step=h,
-                    derivative=(sides[0][o] - sides[1][o]) / (2.0 * h),
-                )
-            )
+        rows.extend(_rows_of(fn, p, nominal_values, f0, outs, units))
     return SensitivityTable(
         parameters=params,
         outputs=outs,
@@ -380,6 +354,47 @@ def sensitivities(
         nominal_outputs=f0,
         rows=tuple(rows),
     )
+
+
+def _rows_of(
+    fn: ModelFn,
+    p: UncertainInput,
+    nominal_values: Mapping[str, float],
+    f0: Mapping[str, float],
+    outs: tuple[str, ...],
+    units: Mapping[str, str],
+) -> list[SensitivityRow]:
+    """The rows of input ``p``: ``fn`` at p +- h (the others at nominal) against ``f0``,
+    the outputs at the nominal point."""
+    h = p.fd_step
+    sides = []
+    for sign in (1.0, -1.0):
+        values = dict(nominal_values)
+        values[p.name] = p.nominal + sign * h
+        sides.append(evaluate_model(fn, values, outs, f"at {p.name} = {values[p.name]!r}"))
+    rows = []
+    for o in outs:
+        values_o = (f0[o], sides[0][o], sides[1][o])
+        if not all(math.isfinite(x) for x in values_o):
+            raise InputError(
+                f"output '{o}' must be finite for finite differences in '{p.name}' "
+                f"(got {values_o[1]!r}, {values_o[0]!r}, {values_o[2]!r} at "
+                f"{p.name} = nominal +h, 0, -h); e.g. an escaping payload has an infinite "
+                "apogee"
+            )
+        rows.append(
+            SensitivityRow(
+                parameter=p.name,
+                parameter_unit=p.unit,
+                output=o,
+                output_unit=units[o],
+                nominal=p.nominal,
+                sigma=p.sigma,
+                step=h,
+                derivative=(sides[0][o] - sides[1][o]) / (2.0 * h),
+            )
+        )
+    return rows
 
 
 __all__ = [
