@@ -116,6 +116,32 @@ def test_export_and_info_work_from_the_file_alone(run_dir, tmp_path, capsys):
     assert "tension [N]" in out and "integrator:" in out
 
 
+def test_info_summarises_a_web_in_a_screenful_and_full_adds_the_coordinates(tmp_path, capsys):
+    """``webmbs info`` of a web's results is a short summary (counts, masses, lengths, orbit,
+    frame, samples, drift: fewer than 40 lines, none over 120 characters, no coordinates);
+    ``--full`` adds the model's parameters with every mesh node's coordinates."""
+    out = tmp_path / "web"
+    script = str(MODELS / "square_web_spin.py")
+    argv = ["run", script, "--param", "divisions=4", "--t-end", "0.5", "--out", str(out)]
+    assert main([*argv, "--no-exports", "--no-progress"]) == 0
+    path = out / "square_web_spin.npz"
+    capsys.readouterr()
+    assert main(["info", str(path)]) == 0
+    summary = capsys.readouterr().out
+    lines = summary.splitlines()
+    assert len(lines) < 40 and max(len(line) for line in lines) <= 120, summary
+    assert "model: WebSystem" in summary and "counts: 25 nodes, 40 segments" in summary
+    assert "masses: " in summary and "lengths: 40 segments of 5 m at rest" in summary
+    assert "orbit: a = 6878.14 km, e = 0" in summary and "frame: orbital" in summary
+    assert "divisions = 4 [-]" in summary and "position [m] (" in summary
+    positions = Results.load(path).metadata["parameters"]["mesh"]["positions"]
+    assert json.dumps(positions[7]) not in summary
+    assert main(["info", str(path), "--full"]) == 0
+    full = capsys.readouterr().out
+    assert all(json.dumps(p) in full for p in positions)
+    assert "model parameters: " in full and "integrator: {" in full
+
+
 def test_unknown_parameter_names_the_closest(capsys):
     """A mistyped parameter raises InputError naming the closest; the CLI exits 2 with it."""
     spec = {"psi0": (0.1, "rad", "angle"), "length": (5e3, "m", "length")}

@@ -235,12 +235,13 @@ def test_info_escapes_control_characters(tmp_path, capsys):
     )
     header["metadata"]["model"] = "m\rX"
     path = _write(tmp_path / "ctrl.npz", header)
-    assert main(["info", str(path)]) == 0
-    out = capsys.readouterr().out
-    assert not any(c in out for c in "\x1b\x07\r")
-    assert "\\x1b[2J" in out and "rad\\x07" in out and "a\\nstatus: ok" in out
-    assert "model: m\\rX" in out
-    assert "status: ok" not in out.splitlines()
+    for full in ([], ["--full"]):  # the summary shows no description, --full does
+        assert main(["info", str(path), *full]) == 0
+        out = capsys.readouterr().out
+        assert not any(c in out for c in "\x1b\x07\r")
+        assert "\\x1b[2J" in out and "rad\\x07" in out and "model: m\\rX" in out
+        assert ("a\\nstatus: ok" in out) == bool(full)
+        assert "status: ok" not in out.splitlines()
 
 
 def test_results_files_never_hold_objects(tmp_path):
@@ -540,14 +541,14 @@ def test_a_signal_the_run_reported_otherwise_still_counts_as_interrupted(
     is saved as interrupted by it, and exits 130."""
     import signal
 
-    import webmbs.cli.main as cli
+    import webmbs.cli.guard as guard
     from webmbs.simulation import Simulation
 
     real = Simulation.run
 
     def stopped(self, duration, **kw):
         res = real(self, 90.0, **kw)
-        cli._received["signal"] = signal.SIGTERM
+        guard.received["signal"] = signal.SIGTERM
         status = "stopped at t = 90 s: SolveSteps returned a result with an exception set"
         return Results(res.time, res.series, res.metadata, status)
 

@@ -6,7 +6,9 @@ Run with ``webmbs demo --out out/demo`` (``--quick`` for one orbit).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -18,9 +20,9 @@ from webmbs.results.series import atomic_write, make_folder
 from webmbs.units import deg, km
 from webmbs.viz.plotting import compare_plot, plt, save_figure, series_plot
 
-# Tolerance of the demo's check: 0.5 % of the libration amplitude. The Exudyn model is an
-# elastic 10-segment chain, the reference a rigid line with the same point masses; their
-# difference is the tether's elastic stretch and sag (about 1e-4 here) plus the integrator.
+#: the demo's tolerance: 0.5 % of the libration amplitude. The Exudyn model is an elastic
+#: 10-segment chain, the reference a rigid line with the same point masses; their difference
+#: is the tether's elastic stretch and sag (about 1e-4 here) plus the integrator.
 PSI_TOLERANCE = 5e-3
 
 
@@ -37,7 +39,31 @@ def build_model() -> wm.TetherSystem:
     )
 
 
+@dataclass(frozen=True)
+class DemoCheck:
+    """The demo's comparison of the chain's libration with the rigid line's.
+
+    Attributes:
+        reference: The rigid line's results at the run's sample times.
+        error: ``|psi - psi_ref|`` at every sample [rad].
+        rel: The largest error over the reference's amplitude [-].
+        period: The chain's mean libration period [s] (NaN in a quick run).
+        passed: Whether ``rel <= PSI_TOLERANCE``.
+    """
+
+    reference: Any
+    error: np.ndarray
+    rel: float
+    period: float
+    passed: bool
+
+
 def main(out: Path, quick: bool = False) -> int:
+    """Run the demo into ``out``: one orbit with ``quick``, else three.
+
+    Returns:
+        The exit status: 0 if the libration matches the reference within tolerance, else 1.
+    """
     out = make_folder(out, "'--out'")
     system = build_model()
     orbits = 1.0 if quick else 3.0
@@ -47,7 +73,22 @@ def main(out: Path, quick: bool = False) -> int:
         f"simulated {orbits:g} orbits: {res.metadata['steps']} steps of "
         f"{sim.solver.method} in {res.metadata['wall_time_s']:.2f} s"
     )
+    check = check_libration(system, sim, res, quick)
+    plots = _plots(out, res, check, system.orbit.mean_motion)
+    results_file = res.save(out / "dumbbell.npz")
+    pvd = write_pvd(res, out / "vtk", every=5, name="dumbbell")  # topology from res.metadata
+    files = [results_file, pvd, *plots]
+    report = _report(system, sim, res, check, files)
+    atomic_write(out / "report.md", lambda fh: fh.write("\n".join(report) + "\n"), mode="w")
+    print("\n".join(report[2:8]))
+    print(f"wrote {out / 'report.md'}")
+    return 0 if check.passed else 1
 
+
+def check_libration(
+    system: wm.TetherSystem, sim: wm.Simulation, res: wm.Results, quick: bool
+) -> DemoCheck:
+    """Compare the run's pitch angle with the planar Lagrangian of the rigid line."""
     net = sim.network
     body = analytic.RigidLineBody.through_points(net.masses, net.positions, net.mu)
     y0 = analytic.circular_orbit_state(body, system.orbit.semi_major_axis, psi0=10 * deg)
@@ -55,11 +96,14 @@ def main(out: Path, quick: bool = False) -> int:
     err = np.abs(res["psi"].values - ref["psi"].values)
     amplitude = float(np.max(np.abs(ref["psi"].values)))
     rel = float(err.max() / amplitude)
-    n = system.orbit.mean_motion
     period = mean_period(res.time, res["psi"].values, offset=0.0) if not quick else float("nan")
-    passed = rel <= PSI_TOLERANCE
+    return DemoCheck(ref, err, rel, period, rel <= PSI_TOLERANCE)
 
+
+def _plots(out: Path, res: wm.Results, check: DemoCheck, n: float) -> list[Path]:
+    """The libration against the reference, the tensions, and the tether's shape."""
     t_orb = res.time * n / (2 * np.pi)
+    ref, err = check.reference, check.error
     plots = [
         compare_plot(
             out / "psi.png",
@@ -88,10 +132,21 @@ def main(out: Path, quick: bool = False) -> int:
     ax.legend(fontsize=7)
     ax.set_title("Tether shape in the LVLH frame")
     plots.append(save_figure(fig, out / "shape.png"))
+    return plots
 
-    results_file = res.save(out / "dumbbell.npz")
-    pvd = write_pvd(res, out / "vtk", every=5, name="dumbbell")  # topology from res.metadata
-    report = [
+
+def _report(
+    system: wm.TetherSystem,
+    sim: wm.Simulation,
+    res: wm.Results,
+    check: DemoCheck,
+    files: list[Path],
+) -> list[str]:
+    """The lines of ``report.md``; ``files``: the results file, the PVD, then the plots."""
+    results_file, pvd, *plots = files
+    n = system.orbit.mean_motion
+    err = check.error
+    return [
         "# webmbs demo: tethered dumbbell",
         "",
         f"- model: {system.tether.length / km:g} km Dyneema tether, "
@@ -101,9 +156,9 @@ def main(out: Path, quick: bool = False) -> int:
         f"h = {sim.solver.step:.3g} s, {res.metadata['steps']} steps, "
         f"{res.metadata['wall_time_s']:.2f} s wall",
         "- reference: planar Lagrangian with exact point-mass gravity (webmbs.analytic.planar)",
-        f"- max |psi error| = {err.max() / deg:.3e} deg = {rel:.2e} of the amplitude "
-        f"(tolerance {PSI_TOLERANCE:.0e}): **{'pass' if passed else 'FAIL'}**",
-        f"- libration period {period:.1f} s; small-amplitude theory 2 pi/(sqrt(3) n) = "
+        f"- max |psi error| = {err.max() / deg:.3e} deg = {check.rel:.2e} of the amplitude "
+        f"(tolerance {PSI_TOLERANCE:.0e}): **{'pass' if check.passed else 'FAIL'}**",
+        f"- libration period {check.period:.1f} s; small-amplitude theory 2 pi/(sqrt(3) n) = "
         f"{analytic.small_libration_period(n):.1f} s, 10 deg elliptic-integral theory "
         f"{analytic.large_libration_period(n, 10 * deg):.1f} s",
         f"- peak tension {res['tension'].values.max():.3f} N, peak stress "
@@ -115,7 +170,3 @@ def main(out: Path, quick: bool = False) -> int:
         "",
         *[f"![{p.stem}]({p.name})" for p in plots],
     ]
-    atomic_write(out / "report.md", lambda fh: fh.write("\n".join(report) + "\n"), mode="w")
-    print("\n".join(report[2:8]))
-    print(f"wrote {out / 'report.md'}")
-    return 0 if passed else 1

@@ -137,7 +137,7 @@ class ModelScript:
             raise InputError(
                 f"'{path}' does not follow the model-script convention: it must define "
                 "PARAMETERS = {name: (default, unit, description)} and "
-                "build(params) -> (Simulation, duration [s]) (see webmbs.cli.main)"
+                "build(params) -> (Simulation, duration [s]) (see webmbs.cli.modelscript)"
             )
         spec = check_parameters(module.PARAMETERS, f"{path.name}: PARAMETERS")
         return cls(path=path, module=module, parameters=MappingProxyType(spec))
