@@ -1,10 +1,10 @@
 """Run an assembled Exudyn system in chunks, sampling its state between them.
 
-The solver is initialised once and advanced with ``SolveSteps`` to every output time, which
-is a whole number of steps; between chunks the state is read from Exudyn (no sensors, no
-Python in the time loop) and handed to a monitor that may stop the run (divergence, a
-broken tether, a crash into the Earth). A stopped or failed run returns what it computed so
-far, with a status sentence.
+The solver is initialised once and advanced with ``SolveSteps``: RK44 in one chunk to every
+output time (a whole number of steps), the implicit solver in one call sampled from its
+pre-step function (:class:`PreStep`). Each sample is read from Exudyn (no sensors) and
+handed to a monitor that may stop the run (divergence, a broken tether, a crash into the
+Earth). A stopped or failed run returns what it computed so far, with a status sentence.
 """
 
 from __future__ import annotations
