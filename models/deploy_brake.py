@@ -15,10 +15,10 @@ from typing import Any
 import numpy as np
 
 import webmbs as wm
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
+from webmbs.cli import resolve_parameters, script_args
+from webmbs.model import material_tether, tether_system
 from webmbs.units import deg, km
-from webmbs.viz.plotting import compare_plot
+from webmbs.viz import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
@@ -47,17 +47,11 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
         radius=p["drum_radius"],
         law=wm.ViscousBrake(coefficient=p["brake_coefficient"], preload=p["brake_preload"]),
     )
-    system = wm.TetherSystem(
-        orbit=wm.Orbit.circular(altitude=p["altitude"]),
-        tether=wm.Tether.from_material(
-            wm.material(p["material"]),
-            p["cable_length"],
-            diameter=p["diameter"],
-            n_segments=p["n_segments"],
-            damping_ratio=p["damping_ratio"],
-        ),
-        end_a=wm.PointMass(p["mother_mass"], "mother"),
-        end_b=wm.PointMass(p["daughter_mass"], "daughter"),
+    system = tether_system(
+        p,
+        wm.PointMass(p["mother_mass"], "mother"),
+        wm.PointMass(p["daughter_mass"], "daughter"),
+        tether=material_tether(p, p["cable_length"]),
         # the brake only slows the payout, so the free length never falls below its start
         reel=wm.Reel(
             p["initial_length"],

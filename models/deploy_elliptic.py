@@ -17,10 +17,9 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
+from webmbs.cli import resolve_parameters, script_args
 from webmbs.units import deg, km
-from webmbs.viz.plotting import compare_plot
+from webmbs.viz import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {

@@ -11,18 +11,16 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
+from webmbs.cli import resolve_parameters, script_args
+from webmbs.model import tether_parameters, tether_system
 from webmbs.units import deg, km
-from webmbs.viz.plotting import compare_plot
+from webmbs.viz import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
-    "altitude": (400 * km, "m", "altitude of the circular orbit"),
-    "length": (5 * km, "m", "tether length"),
-    "diameter": (1.5e-3, "m", "tether diameter"),
-    "material": ("kevlar", "-", "tether material (webmbs.catalogue.materials)"),
-    "n_segments": (1, "-", "tether segments"),
+    **tether_parameters(
+        altitude=400 * km, length=5 * km, diameter=1.5e-3, material="kevlar", n_segments=1
+    ),
     "mass_a": (800.0, "kg", "station mass (end A)"),
     "mass_b": (200.0, "kg", "capsule mass (end B)"),
     "psi0": (30 * deg, "rad", "initial in-plane angle from the local vertical"),
@@ -32,16 +30,10 @@ PARAMETERS = {
 
 def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     """The dumbbell in the orbital frame, and its run length [s]."""
-    system = wm.TetherSystem(
-        orbit=wm.Orbit.circular(altitude=p["altitude"]),
-        tether=wm.Tether.from_material(
-            wm.material(p["material"]),
-            p["length"],
-            diameter=p["diameter"],
-            n_segments=p["n_segments"],
-        ),
-        end_a=wm.PointMass(p["mass_a"], "station"),
-        end_b=wm.PointMass(p["mass_b"], "capsule"),
+    system = tether_system(
+        p,
+        wm.PointMass(p["mass_a"], "station"),
+        wm.PointMass(p["mass_b"], "capsule"),
         attitude=wm.Attitude(psi=p["psi0"]),
     )
     sim = wm.Simulation(system, frame="orbital")

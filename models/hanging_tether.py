@@ -14,19 +14,21 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
+from webmbs.cli import resolve_parameters, script_args
+from webmbs.model import tether_parameters, tether_system
 from webmbs.units import km
-from webmbs.viz.plotting import compare_plot
+from webmbs.viz import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
-    "altitude": (500 * km, "m", "altitude of the circular orbit"),
-    "length": (20 * km, "m", "tether length"),
-    "diameter": (1e-3, "m", "tether diameter"),
-    "material": ("dyneema", "-", "tether material (webmbs.catalogue.materials)"),
-    "n_segments": (40, "-", "tether segments"),
-    "damping_ratio": (0.2, "-", "axial damping ratio of the tether"),
+    **tether_parameters(
+        altitude=500 * km,
+        length=20 * km,
+        diameter=1e-3,
+        material="dyneema",
+        n_segments=40,
+        damping_ratio=0.2,
+    ),
     "end_mass": (100.0, "kg", "mass at each end"),
     "orbits": (1.0, "-", "default run length in orbit periods"),
 }
@@ -34,17 +36,8 @@ PARAMETERS = {
 
 def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     """The hanging tether in the orbital frame, and its run length [s]."""
-    system = wm.TetherSystem(
-        orbit=wm.Orbit.circular(altitude=p["altitude"]),
-        tether=wm.Tether.from_material(
-            wm.material(p["material"]),
-            p["length"],
-            diameter=p["diameter"],
-            n_segments=p["n_segments"],
-            damping_ratio=p["damping_ratio"],
-        ),
-        end_a=wm.PointMass(p["end_mass"], "lower"),
-        end_b=wm.PointMass(p["end_mass"], "upper"),
+    system = tether_system(
+        p, wm.PointMass(p["end_mass"], "lower"), wm.PointMass(p["end_mass"], "upper")
     )
     sim = wm.Simulation(system, frame="orbital")
     return sim, p["orbits"] * sim.orbit_period

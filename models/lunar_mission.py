@@ -11,16 +11,11 @@ in Exudyn (release at the top of the swing) and reports the payload's orbit.
 import numpy as np
 
 import webmbs as wm
-from webmbs.catalogue.motors import motor
-from webmbs.cli.scripting import script_args
-from webmbs.model.bodies import RigidBody
-from webmbs.model.events import Release
-from webmbs.model.mmet import MMET
-from webmbs.orbits.constants import EARTH_MOON_DISTANCE
-from webmbs.throw.release import release_outcome
-from webmbs.throw.sizing import lunar_transfer_requirement, size_tether
+from webmbs.cli import script_args
+from webmbs.orbits import EARTH_MOON_DISTANCE
+from webmbs.throw import lunar_transfer_requirement, release_outcome, size_tether
 from webmbs.units import day, deg, hour, km
-from webmbs.viz.figures import write_figure_set
+from webmbs.viz import write_figure_set
 
 args = script_args(__doc__)
 
@@ -28,7 +23,7 @@ orbit = wm.Orbit.from_altitudes(400 * km, 20000 * km)  # the CoM is at perigee a
 zylon = wm.material("zylon")
 arm = 50 * km
 payload = 1000.0
-facility = RigidBody.disc(5000.0, 10.0)
+facility = wm.RigidBody.disc(5000.0, 10.0)
 
 need = lunar_transfer_requirement(
     orbit.perigee_radius, arm, com_speed=float(np.linalg.norm(orbit.state().velocity))
@@ -41,7 +36,7 @@ design = size_tether(
     safety_factor=2.0,
     facility_inertia=facility.inertia[2],
 )
-drive = motor("torque motor")
+drive = wm.motor("torque motor")
 spin_up = design.spin_up_time(lambda w: float(drive.torque(w)))
 print(
     f"tip speed {need.tip_speed:.1f} m/s, spin {design.spin_rate:.5f} rad/s (period "
@@ -62,7 +57,7 @@ tether = wm.Tether.from_material(zylon, arm, area=design.area, n_segments=4, dam
 
 def throw(spin_rate_rel: float, duration: float) -> tuple[wm.Results, float]:
     """Simulate the throw with a spin rate relative to LVLH; return results, apogee [m]."""
-    system = MMET(
+    system = wm.MMET(
         orbit=orbit,
         facility=facility,
         tether=tether,
@@ -70,7 +65,7 @@ def throw(spin_rate_rel: float, duration: float) -> tuple[wm.Results, float]:
         payload_b=wm.PointMass(payload, "lunar payload"),
         hub_radius=10.0,
         attitude=wm.Attitude(psi=-3 * deg, psi_rate=spin_rate_rel),
-        releases=(Release("payload_b", angle=0.0),),
+        releases=(wm.Release("payload_b", angle=0.0),),
     )
     # the elliptic orbit's period is 6.6 h: sample every second or so
     res = wm.Simulation(system, frame="inertial", samples_per_orbit=20000).run(duration=duration)

@@ -15,31 +15,29 @@ from collections.abc import Mapping
 from typing import Any
 
 import webmbs as wm
-from webmbs.catalogue.motors import motor
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
-from webmbs.model.bodies import RigidBody
-from webmbs.model.mmet import MMET, MotorDrive
-from webmbs.orbits.eclipse import Eclipse
+from webmbs.cli import resolve_parameters, script_args
+from webmbs.model import mmet_orbit, mmet_parameters, mmet_system, motor_drive
 from webmbs.units import deg, km
-from webmbs.viz.figures import write_figure_set
+from webmbs.viz import write_figure_set
 
 # name: (default, unit, description), SI
 PARAMETERS = {
     "case": ("steady_spin", "-", "steady_spin (free) or solar_spin_up (motor-driven)"),
-    "altitude": (500 * km, "m", "altitude of the circular orbit"),
-    "inclination": (51.6 * deg, "rad", "orbit inclination"),
-    "raan": (30 * deg, "rad", "right ascension of the ascending node"),
-    "facility_mass": (500.0, "kg", "facility (rotor disc) mass"),
-    "hub_radius": (3.0, "m", "facility radius, where the tethers are tied"),
-    "tether_length": (1 * km, "m", "length of each tether"),
-    "tether_diameter": (1.5e-3, "m", "tether diameter"),
-    "material": ("kevlar", "-", "tether material (webmbs.catalogue.materials)"),
-    "n_segments": (2, "-", "segments per tether"),
-    "damping_ratio": (0.2, "-", "axial damping ratio of the tethers"),
-    "payload_mass": (100.0, "kg", "mass of each payload"),
-    "motor": ("re40", "-", "motor of solar_spin_up (webmbs.catalogue.motors)"),
-    "counter_inertia": (500.0, "kg m^2", "stator moment of inertia of solar_spin_up"),
+    **mmet_parameters(
+        altitude=500 * km,
+        inclination=51.6 * deg,
+        raan=30 * deg,
+        facility_mass=500.0,
+        hub_radius=3.0,
+        tether_length=1 * km,
+        tether_diameter=1.5e-3,
+        material="kevlar",
+        n_segments=2,
+        damping_ratio=0.2,
+        payload_mass=100.0,
+        motor=("re40", "-", "motor of solar_spin_up (webmbs.catalogue.motors)"),
+        counter_inertia=(500.0, "kg m^2", "stator moment of inertia of solar_spin_up"),
+    ),
     "orbits": (1.0, "-", "default run length in orbit periods"),
 }
 # case: (out-of-plane tilt alpha [rad], spin rate relative to LVLH [mean motions], motor)
@@ -51,30 +49,12 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     if p["case"] not in CASES:
         raise wm.InputError(f"parameter 'case' must be one of {list(CASES)} (got {p['case']!r})")
     alpha, spin, motorised = CASES[p["case"]]
-    orbit = wm.Orbit.circular(altitude=p["altitude"], inclination=p["inclination"], raan=p["raan"])
-    drive = (
-        MotorDrive(
-            motor(p["motor"]),
-            counter_inertia=p["counter_inertia"],
-            eclipse=Eclipse(sun_direction=(0.6, -0.8, 0.0)),
-        )
-        if motorised
-        else None
-    )
-    system = MMET(
+    orbit = mmet_orbit(p)
+    system = mmet_system(
+        p,
+        names=("A", "B"),
         orbit=orbit,
-        facility=RigidBody.disc(p["facility_mass"], p["hub_radius"]),
-        tether=wm.Tether.from_material(
-            wm.material(p["material"]),
-            p["tether_length"],
-            diameter=p["tether_diameter"],
-            n_segments=p["n_segments"],
-            damping_ratio=p["damping_ratio"],
-        ),
-        payload_a=wm.PointMass(p["payload_mass"], "A"),
-        payload_b=wm.PointMass(p["payload_mass"], "B"),
-        hub_radius=p["hub_radius"],
-        drive=drive,
+        drive=motor_drive(p, sun_direction=(0.6, -0.8, 0.0)) if motorised else None,
         attitude=wm.Attitude(alpha=alpha, psi_rate=spin * orbit.mean_motion),
     )
     sim = wm.Simulation(system, frame="inertial")

@@ -16,27 +16,25 @@ from typing import Any
 import numpy as np
 
 import webmbs as wm
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
-from webmbs.model.bodies import RigidBody
-from webmbs.model.events import Release
-from webmbs.model.mmet import MMET
-from webmbs.throw.aiming import aim_release
-from webmbs.throw.release import interpolated_tip_state, release_outcome
+from webmbs.cli import resolve_parameters, script_args
+from webmbs.model import mmet_parameters, mmet_system
+from webmbs.throw import aim_release, interpolated_tip_state, release_outcome
 from webmbs.units import deg, km
-from webmbs.viz.plotting import compare_plot
+from webmbs.viz import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
-    "altitude": (400 * km, "m", "altitude of the circular orbit"),
-    "inclination": (28.5 * deg, "rad", "orbit inclination"),
-    "facility_mass": (2000.0, "kg", "facility (rotor disc) mass"),
-    "hub_radius": (5.0, "m", "facility radius, where the tethers are tied"),
-    "tether_length": (2 * km, "m", "length of each tether"),
-    "tether_diameter": (2e-3, "m", "tether diameter"),
-    "material": ("zylon", "-", "tether material (webmbs.catalogue.materials)"),
-    "n_segments": (2, "-", "segments per tether"),
-    "damping_ratio": (0.2, "-", "axial damping ratio of the tethers"),
+    **mmet_parameters(
+        altitude=400 * km,
+        inclination=28.5 * deg,
+        facility_mass=2000.0,
+        hub_radius=5.0,
+        tether_length=2 * km,
+        tether_diameter=2e-3,
+        material="zylon",
+        n_segments=2,
+        damping_ratio=0.2,
+    ),
     "ballast_mass": (100.0, "kg", "mass at tip A (ballast)"),
     "payload_mass": (100.0, "kg", "mass at tip B (the payload thrown)"),
     "psi0": (-90 * deg, "rad", "initial in-plane angle from the local vertical"),
@@ -47,21 +45,12 @@ PARAMETERS = {
 TARGET_APOGEE = 460 * km  # [m] of the aimed release
 
 
-def mmet(p: Mapping[str, Any], releases: Sequence[Release] = ()) -> MMET:
+def mmet(p: Mapping[str, Any], releases: Sequence[wm.Release] = ()) -> wm.MMET:
     """The spinning MMET of parameters ``p``, with ``releases``."""
-    return MMET(
-        orbit=wm.Orbit.circular(altitude=p["altitude"], inclination=p["inclination"]),
-        facility=RigidBody.disc(p["facility_mass"], p["hub_radius"]),
-        tether=wm.Tether.from_material(
-            wm.material(p["material"]),
-            p["tether_length"],
-            diameter=p["tether_diameter"],
-            n_segments=p["n_segments"],
-            damping_ratio=p["damping_ratio"],
-        ),
+    return mmet_system(
+        p,
         payload_a=wm.PointMass(p["ballast_mass"], "ballast"),
         payload_b=wm.PointMass(p["payload_mass"], "payload"),
-        hub_radius=p["hub_radius"],
         attitude=wm.Attitude(psi=p["psi0"], psi_rate=p["spin_rate"]),
         releases=tuple(releases),
     )
@@ -69,7 +58,7 @@ def mmet(p: Mapping[str, Any], releases: Sequence[Release] = ()) -> MMET:
 
 def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     """The MMET releasing its payload, in the inertial frame, and its run length [s]."""
-    system = mmet(p, (Release("payload_b", angle=p["release_angle"]),))
+    system = mmet(p, (wm.Release("payload_b", angle=p["release_angle"]),))
     return wm.Simulation(system, frame="inertial"), p["duration"]
 
 

@@ -18,10 +18,10 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
+from webmbs.cli import resolve_parameters, script_args
+from webmbs.model import material_tether, tether_parameters, tether_system
 from webmbs.units import deg, km
-from webmbs.viz.plotting import compare_plot
+from webmbs.viz import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
@@ -32,10 +32,7 @@ PARAMETERS = {
     "retrieval_orbits": (1.47, "-", "duration of the quintic profile in orbit periods"),
     "c": (-0.25, "-", "rate constant of the exponential profile, l' = c n l"),
     "min_length": (1.5 * km, "m", "the run stops below this free length"),
-    "diameter": (0.5e-3, "m", "tether diameter"),
-    "material": ("dyneema", "-", "tether material (webmbs.catalogue.materials)"),
-    "n_segments": (5, "-", "tether segments"),
-    "damping_ratio": (0.1, "-", "axial damping ratio of the tether"),
+    **tether_parameters(diameter=0.5e-3, material="dyneema", n_segments=5, damping_ratio=0.1),
     "station_mass": (500.0, "kg", "station mass (end A)"),
     "capsule_mass": (50.0, "kg", "capsule mass (end B)"),
     "psi0": (5 * deg, "rad", "initial in-plane angle from the local vertical"),
@@ -58,17 +55,12 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
         raise wm.InputError(
             f"parameter 'profile' must be one of {list(PROFILES)} (got {p['profile']!r})"
         )
-    system = wm.TetherSystem(
+    system = tether_system(
+        p,
+        wm.PointMass(p["station_mass"], "station"),
+        wm.PointMass(p["capsule_mass"], "capsule"),
         orbit=orbit,
-        tether=wm.Tether.from_material(
-            wm.material(p["material"]),
-            p["initial_length"],
-            diameter=p["diameter"],
-            n_segments=p["n_segments"],
-            damping_ratio=p["damping_ratio"],
-        ),
-        end_a=wm.PointMass(p["station_mass"], "station"),
-        end_b=wm.PointMass(p["capsule_mass"], "capsule"),
+        tether=material_tether(p, p["initial_length"]),
         attitude=wm.Attitude(psi=p["psi0"]),
         reel=wm.Reel(p["initial_length"], profile=profile, min_length=p["min_length"]),
     )

@@ -10,11 +10,15 @@ models/mmet_release.py.
 """
 
 import webmbs as wm
-from webmbs.cli.scripting import script_args
-from webmbs.results.series import atomic_write
-from webmbs.throw.error_analysis import Parameter, sensitivities
-from webmbs.throw.montecarlo import monte_carlo
-from webmbs.throw.release import release_outcome, rigid_tip_state
+from webmbs.cli import script_args
+from webmbs.results import atomic_write
+from webmbs.throw import (
+    UncertainInput,
+    gaussian_dispersion,
+    release_outcome,
+    rigid_tip_state,
+    sensitivities,
+)
 from webmbs.units import deg, km
 
 args = script_args(__doc__)
@@ -44,18 +48,18 @@ def payload_orbit(
 
 
 parameters = [
-    Parameter("release_delay", 0.0, "s", sigma=0.1, step=1e-3),
-    Parameter("spin_rate", 0.02, "rad/s", sigma=2e-5),
-    Parameter("tether_length", 40 * km, "m", sigma=10.0),
-    Parameter("payload_mass", 500.0, "kg", sigma=1.0),
-    Parameter("counterweight_mass", 500.0, "kg", sigma=1.0),
-    Parameter("orbit_inclination", 28.5 * deg, "rad", sigma=0.01 * deg),
-    Parameter("tilt", 1.0 * deg, "rad", sigma=0.1 * deg),
+    UncertainInput("release_delay", 0.0, "s", sigma=0.1, step=1e-3),
+    UncertainInput("spin_rate", 0.02, "rad/s", sigma=2e-5),
+    UncertainInput("tether_length", 40 * km, "m", sigma=10.0),
+    UncertainInput("payload_mass", 500.0, "kg", sigma=1.0),
+    UncertainInput("counterweight_mass", 500.0, "kg", sigma=1.0),
+    UncertainInput("orbit_inclination", 28.5 * deg, "rad", sigma=0.01 * deg),
+    UncertainInput("tilt", 1.0 * deg, "rad", sigma=0.1 * deg),
 ]
 table = sensitivities(payload_orbit, parameters)
 print(table.to_markdown())
 table.plot(args.out / "release_sensitivity.png")
-mc = monte_carlo(payload_orbit, parameters, n=200 if args.quick else 4000, seed=2010)
+mc = gaussian_dispersion(payload_orbit, parameters, n=200 if args.quick else 4000, seed=2010)
 print(mc.to_markdown())
 mc.plot(args.out / "release_monte_carlo.png")
 text = "# Release error analysis\n\n" + table.to_markdown() + "\n\n" + mc.to_markdown() + "\n"

@@ -13,18 +13,16 @@ from typing import Any
 
 import webmbs as wm
 from webmbs import analytic
-from webmbs.cli.modelscript import resolve_parameters
-from webmbs.cli.scripting import script_args
+from webmbs.cli import resolve_parameters, script_args
+from webmbs.model import tether_parameters, tether_system
 from webmbs.units import km
-from webmbs.viz.plotting import compare_plot
+from webmbs.viz import compare_plot
 
 # name: (default, unit, description), SI
 PARAMETERS = {
-    "altitude": (400 * km, "m", "altitude of the circular orbit"),
-    "length": (2 * km, "m", "tether length"),
-    "diameter": (1e-3, "m", "tether diameter"),
-    "material": ("zylon", "-", "tether material (webmbs.catalogue.materials)"),
-    "n_segments": (1, "-", "tether segments"),
+    **tether_parameters(
+        altitude=400 * km, length=2 * km, diameter=1e-3, material="zylon", n_segments=1
+    ),
     "tip_mass": (250.0, "kg", "mass at each tip"),
     "spin_orbits": (10.0, "-", "spin rate relative to the orbital frame, in mean motions"),
     "orbits": (1.0, "-", "default run length in orbit periods"),
@@ -34,16 +32,11 @@ PARAMETERS = {
 def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     """The spinning tether in the orbital frame, and its run length [s]."""
     orbit = wm.Orbit.circular(altitude=p["altitude"])
-    system = wm.TetherSystem(
+    system = tether_system(
+        p,
+        wm.PointMass(p["tip_mass"], "tip A"),
+        wm.PointMass(p["tip_mass"], "tip B"),
         orbit=orbit,
-        tether=wm.Tether.from_material(
-            wm.material(p["material"]),
-            p["length"],
-            diameter=p["diameter"],
-            n_segments=p["n_segments"],
-        ),
-        end_a=wm.PointMass(p["tip_mass"], "tip A"),
-        end_b=wm.PointMass(p["tip_mass"], "tip B"),
         attitude=wm.Attitude(psi_rate=p["spin_orbits"] * orbit.mean_motion),
     )
     sim = wm.Simulation(system, frame="orbital")

@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 import webmbs as wm
-from webmbs.units import deg, km
+from webmbs.model import reference_dumbbell
+from webmbs.units import km
 
 
 @pytest.fixture
@@ -17,15 +18,10 @@ def orbit() -> wm.Orbit:
 
 
 @pytest.fixture
-def dumbbell(orbit: wm.Orbit) -> wm.TetherSystem:
-    """A 10 km, E A = 1e6 N massless dumbbell of 500 + 500 kg at psi0 = 10 deg."""
-    return wm.TetherSystem(
-        orbit=orbit,
-        tether=wm.Tether(length=10 * km, axial_stiffness=1e6, mass_per_length=0.0),
-        end_a=wm.PointMass(500.0, "a"),
-        end_b=wm.PointMass(500.0, "b"),
-        attitude=wm.Attitude(psi=10 * deg),
-    )
+def dumbbell() -> wm.TetherSystem:
+    """The reference dumbbell: a 10 km, E A = 1e6 N massless tether between two 500 kg end
+    masses at psi0 = 10 deg on the 400 km orbit."""
+    return reference_dumbbell()
 
 
 def load_tool(name: str):

@@ -137,8 +137,8 @@ def test_orbital_and_inertial_frames_agree_while_deploying():
     # The same RK44 steps in both frames: they differ by round-off (halving the step leaves
     # the difference at 1.2 times, not 1/16). Relative to its scale: the inertial
     # coordinates (R = 6.8e6 m) are rounded by eps R each step, an angle of eps R / L0 on
-    # the 200 m tether; over N = 6000 steps at most N eps R / L0 = 4.5e-8 rad (measured
-    # 1.3e-10 rad, AMD EPYC).
+    # the 200 m tether; over N = 6000 steps at most N eps R / L0 = 4.5e-8 rad (measured:
+    # docs/design/tethers.md).
     n_steps = round(600.0 / solver.step)
     scale = ORBIT.semi_major_axis / 200.0  # R / L0, rad per relative rounding of R
     np.testing.assert_allclose(psi[0], psi[1], rtol=0, atol=n_steps * np.finfo(float).eps * scale)
@@ -151,7 +151,8 @@ def test_deployment_against_the_lagrangian_reference():
     res = wm.Simulation(dumbbell(wm.Reel(200.0, profile=profile)), frame="hill").run(orbits=0.2)
     ref = analytic.integrate_deployment(n, 0.0, 0.0, res.time, length=profile)
     steady = abs(analytic.exponential_deployment_angle(0.25))
-    # generalised-alpha at T/10000 and a stiff massless tether: measured 5e-5 of the angle
+    # generalised-alpha at T/10000 and a stiff massless tether: 1e-3 of the steady angle is
+    # 20 times what it gives (docs/design/tethers.md)
     assert np.max(np.abs(res["psi"].values - ref["psi"].values)) < 1e-3 * steady
 
 

@@ -8,28 +8,24 @@ import numpy as np
 import pytest
 
 import webmbs as wm
-from webmbs.model.bodies import RigidBody
-from webmbs.model.mmet import MMET, ConstantTorque, MotorDrive
+from webmbs import ConstantTorque, MotorDrive
+from webmbs.model import mmet_system
 from webmbs.units import km
 
 TAU = 2.0  # [N m]
 STATOR = 1e3  # [kg m^2]
+# a 1000 kg facility (a 2 m disc, the tethers tied at its rim) and two 100 kg payloads
+FACILITY = {"facility_mass": 1000.0, "hub_radius": 2.0, "payload_mass": 100.0}
+# each arm: 1 km, E A = 2e5 N, 2 g/m, two segments, damping ratio 0.1
+TETHER = wm.Tether(1 * km, 2e5, 2e-3, n_segments=2, damping_ratio=0.1)
 
 
 def _mmet(orbit, drive=None, psi_rate=0.01):
-    return MMET(
+    return mmet_system(
+        FACILITY,
+        names=("A", "B"),
         orbit=orbit,
-        facility=RigidBody.disc(1000.0, 2.0),
-        tether=wm.Tether(
-            length=1 * km,
-            axial_stiffness=2e5,
-            mass_per_length=2e-3,
-            n_segments=2,
-            damping_ratio=0.1,
-        ),
-        payload_a=wm.PointMass(100.0, "A"),
-        payload_b=wm.PointMass(100.0, "B"),
-        hub_radius=2.0,
+        tether=TETHER,
         drive=drive,
         attitude=wm.Attitude(psi_rate=psi_rate),
     )
@@ -90,7 +86,7 @@ def test_rigid_bodies_in_the_orbital_frame_match_the_inertial_frame(orbit):
     )
     assert np.max(np.abs(b["relative_position"].values - a["relative_position"].values)) < 1e-5
     # The stator's rate is integrated by the same arithmetic in both frames: round-off of
-    # N = 15 000 steps on its 0.12 rad/s scale, N eps max|rate| = 4.0e-13 rad/s (measured 0).
+    # N = 15 000 steps on its 0.12 rad/s scale, N eps max|rate| = 4.0e-13 rad/s.
     n_steps = round(60.0 / solver.step)
     stator_a, stator_b = a["stator_rate"].values, b["stator_rate"].values
     eps = np.finfo(float).eps
@@ -99,9 +95,8 @@ def test_rigid_bodies_in_the_orbital_frame_match_the_inertial_frame(orbit):
     # the tilted rotor without a torque, so it is not conserved; it is the same in both),
     # to round-off relative to |H| = 6.3e13 kg m^2/s, formed from 7e6 m positions: each
     # step rounds them by eps, a random walk of sqrt(N) eps |H| over the N steps; bound
-    # 10 sqrt(N) eps |H| = 2.7e-13 |H| = 17 kg m^2/s. Measured 0.75 to 1.14 kg m^2/s
-    # (1.2e-14 to 1.8e-14 |H|, varying run to run here, AMD EPYC); leaving out the stator's
-    # 120 kg m^2/s in one frame would fail it.
+    # 10 sqrt(N) eps |H| = 2.7e-13 |H| = 17 kg m^2/s (measured: docs/design/tethers.md);
+    # leaving out the stator's 120 kg m^2/s in one frame would fail it.
     h_a, h_b = a["angular_momentum"].values, b["angular_momentum"].values
     bound = 10.0 * np.sqrt(n_steps) * eps * np.linalg.norm(h_a[0])
     assert np.max(np.abs(h_b - h_a)) < bound
@@ -120,16 +115,12 @@ def test_drive_rejects_bad_input():
 def test_release_at_the_upper_vertical(orbit):
     """Release at angle 0 fires as the line from payload A to B passes the local vertical:
     the cut happens within one step's rotation of psi = 0, and the payload flies free."""
-    from webmbs.model.events import Release
     from webmbs.units import deg
 
-    m = _mmet(orbit, psi_rate=0.01)
-    m = MMET(
-        **{
-            **m.__dict__,
-            "attitude": wm.Attitude(psi=-30 * deg, psi_rate=0.01),
-            "releases": (Release("payload_b", angle=0.0),),
-        }
+    m = replace(
+        _mmet(orbit, psi_rate=0.01),
+        attitude=wm.Attitude(psi=-30 * deg, psi_rate=0.01),
+        releases=(wm.Release("payload_b", angle=0.0),),
     )
     res = wm.Simulation(m, frame="inertial").run(duration=120.0)
     t_cut = res.metadata["cut_times_s"]["release payload_b"]
@@ -142,23 +133,21 @@ def test_release_at_the_upper_vertical(orbit):
 
 def test_release_before_spin_up_is_refused(orbit):
     """A release from an MMET at rest, before (or without) its motor, is an input error."""
-    from webmbs.model.events import Release
-
-    base = _mmet(orbit, psi_rate=0.0).__dict__
+    at_rest = _mmet(orbit, psi_rate=0.0)
     with pytest.raises(wm.InputError, match="never spins"):
-        MMET(**{**base, "releases": (Release("payload_b", time=10.0),)})
+        replace(at_rest, releases=(wm.Release("payload_b", time=10.0),))
     drive = MotorDrive(ConstantTorque(1.0), counter_inertia=1.0, on_time=100.0)
     with pytest.raises(wm.InputError, match="before the spin-up"):
-        MMET(**{**base, "drive": drive, "releases": (Release("payload_b", time=50.0),)})
+        replace(at_rest, drive=drive, releases=(wm.Release("payload_b", time=50.0),))
 
 
 def test_facility_at_one_end(orbit, tmp_path):
     """payload_a=None: one tether from the facility to a payload; mass, centre of mass and
     the motor's angular momentum balance hold as for two arms, and the figure set works."""
-    from webmbs.viz.figures import write_figure_set
+    from webmbs.viz import write_figure_set
 
     drive = MotorDrive(ConstantTorque(TAU), counter_inertia=STATOR, update_interval=0.0)
-    m = MMET(**{**_mmet(orbit, drive).__dict__, "payload_a": None})
+    m = replace(_mmet(orbit, drive), payload_a=None)
     net = m.network()
     assert net.n_nodes == 2 and len(net.attachment_body) == 1
     assert net.total_mass == pytest.approx(m.total_mass, rel=1e-14)

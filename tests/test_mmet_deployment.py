@@ -8,13 +8,14 @@ rate at 400 km, so the gravity-gradient torque is small), inertial frame.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from scipy.integrate import cumulative_trapezoid
 
 import webmbs as wm
-from webmbs.model.bodies import RigidBody
-from webmbs.model.mmet import MMET
+from webmbs.model import mmet_system
 
 L_CABLE = 300.0  # [m] the whole cable of each arm
 L0 = 100.0  # [m] free length of each arm at t = 0
@@ -29,23 +30,16 @@ SAMPLES = 5000  # per orbit: a sample every 1.1 s, about 28 per initial spin per
 
 
 def _mmet(orbit, mass_per_length, reel=None, n_segments=1, **changes):
-    base = dict(
-        orbit=orbit,
-        facility=RigidBody.disc(M_FACILITY, 2.0),
-        tether=wm.Tether(
-            length=L_CABLE,
-            axial_stiffness=EA,
-            mass_per_length=mass_per_length,
-            n_segments=n_segments,
-            damping_ratio=0.1,
-        ),
-        payload_a=wm.PointMass(M_PAYLOAD, "A"),
-        payload_b=wm.PointMass(M_PAYLOAD, "B"),
-        hub_radius=HUB,
-        attitude=wm.Attitude(psi_rate=SPIN),
-        reel=wm.Reel(L0, profile=PROFILE) if reel is None else reel,
-    )
-    return MMET(**{**base, **changes})
+    tether = wm.Tether(L_CABLE, EA, mass_per_length, n_segments=n_segments, damping_ratio=0.1)
+    args = {
+        "orbit": orbit,
+        "tether": tether,
+        "attitude": wm.Attitude(psi_rate=SPIN),
+        "reel": wm.Reel(L0, profile=PROFILE) if reel is None else reel,
+        **changes,
+    }
+    facility = {"facility_mass": M_FACILITY, "hub_radius": HUB, "payload_mass": M_PAYLOAD}
+    return mmet_system(facility, names=("A", "B"), **args)
 
 
 def _run(model, duration=DURATION):
@@ -111,7 +105,7 @@ def test_full_length_reel_is_the_unreeled_mmet(circular):
     reel adds a drive, not a different start."""
     held = wm.Reel(L_CABLE, profile=wm.QuinticLength(L_CABLE, L_CABLE, 0.0, 1.0))
     a = _mmet(circular, 1e-2, reel=held).network()
-    b = MMET(**{**_mmet(circular, 1e-2).__dict__, "reel": None}).network()
+    b = replace(_mmet(circular, 1e-2), reel=None).network()
     for name in ("masses", "positions", "velocities", "rest_lengths", "stiffness", "damping"):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
     assert a.bodies[0].mass == b.bodies[0].mass
@@ -155,17 +149,14 @@ def test_symmetric_payout_spins_down_conserving_spin_momentum(circular):
 
     H_spin = H - M r_cm x v_cm changes only by the gravity-gradient torque, whose integral
     (computed from the sampled positions) we remove: it is 1.5e-3 of H_spin at most here,
-    mostly once the spin has slowed to 20 times the orbital rate. What remains, measured,
-    is 5.0e-5 of H_spin with these 0.03 kg cables (1e-4 kg/m, one segment per arm), and
-    8e-7 with massless ones (the integrator): it is the drive's discretisation of the
-    streaming cable, linear in its mass (5e-4 at 1e-3 kg/m, 5e-3 at 1e-2) and O(1/N^2)
-    (1.3e-3, 3.4e-4 with 2 and 4 segments at 1e-2 kg/m). The bound is 3x the measured.
+    mostly once the spin has slowed to 20 times the orbital rate. What remains is the
+    drive's discretisation of the streaming cable, linear in the cable's mass and O(1/N^2):
+    the bound, 1.5e-4 of H_spin, is 3 times what these 0.03 kg cables (1e-4 kg/m, one
+    segment per arm) give (the measurements: docs/design/tethers.md).
 
-    The body's spin rate follows I(l0)/I(l) to 1.35 % (measured): the facility rocks against
-    the rim-hinged arms (a swing mode the payout's accelerations excite: the body's rate
-    differs from the payload line's by up to 1.3 %), and the line's rate follows I(l0)/I(l)
-    to 0.9 %, most of it the 0.4 % stretch at t = 0 (0.8 % in I) that I leaves out.
-    Bound: 2 %. Over the run the rate falls by a factor 8.8."""
+    The body's spin rate follows I(l0)/I(l) within 2 %: the facility rocks against the
+    rim-hinged arms (a swing mode the payout's accelerations excite), and I leaves out the
+    0.4 % stretch at t = 0 (0.8 % in I). Over the run the rate falls by a factor 8.8."""
     model = _mmet(circular, 1e-4)
     res = _run(model)
     t, mass = res.time, res["total_mass"].values

@@ -7,76 +7,36 @@ from __future__ import annotations
 import dataclasses
 
 import webmbs as wm
+from webmbs.model import reference_dumbbell, reference_mmet
 from webmbs.units import deg, km
 
 
 def dumbbell() -> wm.TetherSystem:
-    """10 km, E A = 1e6 N massless tether between two 500 kg end masses, psi0 = 10 deg."""
-    return wm.TetherSystem(
-        orbit=wm.Orbit.circular(altitude=400 * km),
-        tether=wm.Tether(length=10 * km, axial_stiffness=1e6, mass_per_length=0.0),
-        end_a=wm.PointMass(500.0, "lower"),
-        end_b=wm.PointMass(500.0, "upper"),
-        attitude=wm.Attitude(psi=10 * deg),
-    )
+    """The reference dumbbell: a 10 km, E A = 1e6 N massless tether between two 500 kg end
+    masses, psi0 = 10 deg."""
+    return reference_dumbbell()
 
 
 def stiff_tether() -> wm.TetherSystem:
     """1 km tether, 100 segments of 10 m, E A = 1e5 N, 3 g/m, 10 kg end masses."""
-    return wm.TetherSystem(
-        orbit=wm.Orbit.circular(altitude=400 * km),
-        tether=wm.Tether(
-            length=1 * km,
-            axial_stiffness=1e5,
-            mass_per_length=3e-3,
-            n_segments=100,
-            damping_ratio=0.05,
-        ),
-        end_a=wm.PointMass(10.0, "lower"),
-        end_b=wm.PointMass(10.0, "upper"),
-        attitude=wm.Attitude(psi=5 * deg),
+    tether = wm.Tether(
+        length=1 * km, axial_stiffness=1e5, mass_per_length=3e-3, n_segments=100, damping_ratio=0.05
     )
+    return reference_dumbbell(tether, end_mass=10.0, psi=5 * deg)
 
 
 def chain20() -> wm.TetherSystem:
     """20 nodes of 1 kg, 1 m apart, k = 100 N/m (the exudyn-notes benchmark chain)."""
-    return wm.TetherSystem(
-        orbit=wm.Orbit.circular(altitude=400 * km),
-        tether=wm.Tether(
-            length=19.0,
-            axial_stiffness=100.0,
-            mass_per_length=1.0,
-            n_segments=19,
-            damping_ratio=0.05,
-        ),
-        end_a=wm.PointMass(0.5, "lower"),
-        end_b=wm.PointMass(0.5, "upper"),
-        attitude=wm.Attitude(psi=10 * deg),
+    tether = wm.Tether(
+        length=19.0, axial_stiffness=100.0, mass_per_length=1.0, n_segments=19, damping_ratio=0.05
     )
+    return reference_dumbbell(tether, end_mass=0.5)
 
 
 def mmet_spinup() -> wm.MMET:
-    """models/mmet_spinup.py's MMET: 1000 kg facility, 2 x 500 m Dyneema, maxon RE 40 motor
-    with an eclipse switch, spinning at 5 n."""
-    from webmbs.orbits.eclipse import Eclipse
-
-    orbit = wm.Orbit.circular(altitude=400 * km)
-    return wm.MMET(
-        orbit=orbit,
-        facility=wm.RigidBody.disc(1000.0, 5.0),
-        tether=wm.Tether.from_material(
-            wm.material("dyneema"), 500.0, diameter=1.5e-3, n_segments=2, damping_ratio=0.1
-        ),
-        payload_a=wm.PointMass(50.0, "payload A"),
-        payload_b=wm.PointMass(50.0, "payload B"),
-        hub_radius=5.0,
-        drive=wm.MotorDrive(
-            wm.motor("re40"),
-            counter_inertia=2000.0,
-            eclipse=Eclipse(sun_direction=(-1.0, 0.2, 0.1)),
-        ),
-        attitude=wm.Attitude(psi_rate=5 * orbit.mean_motion),
-    )
+    """The reference MMET (models/mmet_spinup.py's): 1000 kg facility, 2 x 500 m Dyneema,
+    maxon RE 40 motor with an eclipse switch, spinning at 5 n."""
+    return reference_mmet()
 
 
 def _deploy_chain(reeled: bool) -> wm.TetherSystem:
@@ -105,7 +65,6 @@ def web_400(n_robots: int = 0):
 
 
 def _web(divisions: int, n_robots: int):
-    from webmbs.model.robots import Robot, with_robots
     from webmbs.web import graph_route
     from webmbs.web.reference import reference_web
 
@@ -115,6 +74,6 @@ def _web(divisions: int, n_robots: int):
     mesh = web.mesh
     routes = [graph_route(mesh, mesh.hub, c) for c in mesh.corners]
     robots = [
-        Robot(f"r{k}", 0.5, routes[k % 4], speed=0.1, acceleration=0.02) for k in range(n_robots)
+        wm.Robot(f"r{k}", 0.5, routes[k % 4], speed=0.1, acceleration=0.02) for k in range(n_robots)
     ]
-    return with_robots(web, robots)
+    return wm.with_robots(web, robots)

@@ -104,7 +104,7 @@ class Tether:
             )
         if diameter is not None:
             d = v.positive("diameter", diameter, "m")
-            try:  # pi / 4 d**2 as before issue 16: validated values keep every digit
+            try:  # pi / 4 d**2 in this order: the validated values keep every digit
                 area = math.pi / 4.0 * d**2
             except OverflowError:
                 area = math.inf
