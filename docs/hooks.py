@@ -1,9 +1,9 @@
 """MkDocs hooks of the webmbs site (declared in mkdocs.yml ``hooks:``).
 
 - ``on_config``: the nav's "Design notes" entry becomes a section of docs/design/index.md
-  and every other docs/design/*.md, titled by its ``# H1``, so a note added or removed
-  never breaks the build; and a Markdown preprocessor turns the reST roles still found in
-  docstrings (``:class:`~webmbs.web.mesh.WebMesh` ``) into code spans (`WebMesh`), and a
+  and every other docs/design/*.md, titled by its ``# H1`` (up to a colon), so a note added
+  or removed never breaks the build; and a Markdown preprocessor turns the reST roles still
+  found in docstrings (``:class:`~webmbs.web.mesh.WebMesh` ``) into code spans (`WebMesh`), and a
   line's closing ``::`` into ``:``, so they read as Markdown.
 - ``on_page_markdown``: fills the page's markers:
   ``<!-- validation table -->`` and the other markers of ``tools/readme_tables.py``
@@ -53,11 +53,12 @@ TABLES = load_tables()
 # -- design notes --------------------------------------------------------------------------
 
 
-def note_title(path: Path) -> str:
-    """The note's first ``# H1``, else its file name."""
+def note_title(path: Path, short: bool = True) -> str:
+    """The note's first ``# H1`` (``short``: up to a colon, for the nav), else its file name."""
     for line in path.read_text(encoding="utf-8").splitlines():
         if line.startswith("# "):
-            return line[2:].strip()
+            title = line[2:].strip()
+            return title.split(":")[0].strip() if short else title
     return path.stem.replace("-", " ").capitalize()
 
 
@@ -117,8 +118,8 @@ def on_config(config):
 
 
 def notes_list() -> str:
-    """A Markdown list of the design notes with their titles."""
-    return "\n".join(f"- [{note_title(p)}]({p.name})" for p in design_notes())
+    """A Markdown list of the design notes with their whole titles."""
+    return "\n".join(f"- [{note_title(p, short=False)}]({p.name})" for p in design_notes())
 
 
 # -- the API reference ---------------------------------------------------------------------

@@ -5,6 +5,7 @@ from __future__ import annotations
 import ast
 import importlib
 import importlib.util
+import os
 import re
 import shutil
 import subprocess
@@ -37,9 +38,10 @@ def test_mkdocs_build_strict(tmp_path):
         capture_output=True,
         text=True,
         timeout=300,
+        env={**os.environ, "NO_MKDOCS_2_WARNING": "1"},
     )
     wall = time.perf_counter() - start
-    warnings = [line for line in proc.stderr.splitlines() if "WARNING" in line or "ERROR" in line]
+    warnings = [line for line in proc.stderr.splitlines() if line.startswith(("WARNING", "ERROR"))]
     assert proc.returncode == 0, f"{len(warnings)} warnings in {wall:.0f} s:\n" + "\n".join(
         warnings or [proc.stderr[-3000:]]
     )
@@ -56,7 +58,7 @@ def test_design_notes_fill_the_nav():
     assert paths == on_disk
     for entry in section[1:]:
         ((title, path),) = entry.items()
-        assert f"# {title}\n" in (DOCS / path).read_text()
+        assert f"\n# {title}" in "\n" + (DOCS / path).read_text()
 
 
 def test_api_pages_cover_the_public_packages():
