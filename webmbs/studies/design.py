@@ -50,7 +50,8 @@ class Parameter:
     Args:
         name: the keyword the case function takes (a Python identifier).
         unit: its SI unit, e.g. ``"kg"``; ``""`` if dimensionless.
-        low, high: the range [low, high] in ``unit``, low < high (give both, or ``values``).
+        low: the range's lower end in ``unit``, < ``high`` (give both, or ``values``).
+        high: the range's upper end in ``unit``.
         values: an explicit list of values instead of a range (numbers, distinct).
         log: spread a range on a log scale (needs low > 0).
     """
