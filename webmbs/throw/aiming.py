@@ -216,16 +216,12 @@ def aim_release(
         xtol = 1e-12 * max(1.0, abs(t0), abs(t1))
         solutions = _target_solutions(releases, grid, g_grid, target, scan, xtol)
     else:
-        # For the apogee the objective falls as the apogee rises: maximise its negative.
-        sign = 1.0 if (mode == "max") != (quantity in _APOGEE) else -1.0
-        t_best, _ = _maximise(lambda t: sign * releases.objective(t), grid)
-        solutions = (releases.outcome(t_best),)
-        target = None
+        solutions = (releases.outcome(_extreme_time(releases, mode, grid)),)
     return AimResult(
         quantity=quantity,
         unit=QUANTITY_UNITS[quantity],
         mode=mode,
-        target=target,
+        target=target if isinstance(target, float) else None,
         outcome=solutions[0],
         solutions=solutions,
         scan_time=grid,
@@ -248,6 +244,15 @@ def _target_solutions(
     if not roots:
         raise _out_of_scan_range(quantity, scan, grid.size, target)
     return tuple(releases.outcome(t) for t in roots)
+
+
+def _extreme_time(releases: _Releases, mode: str, grid: np.ndarray) -> float:
+    """The time [s] on ``grid``, refined, where the quantity is largest (``mode`` "max")
+    or smallest ("min")."""
+    # For the apogee the objective falls as the apogee rises: maximise its negative.
+    sign = 1.0 if (mode == "max") != (releases.quantity in _APOGEE) else -1.0
+    t_best, _ = _maximise(lambda t: sign * releases.objective(t), grid)
+    return t_best
 
 
 class _Releases:
@@ -414,10 +419,7 @@ def aim_spin_rate(
         InputError: An invalid argument, or a target outside the apogees reached at the
             bounds (the message gives that range).
     """
-    if not isinstance(com_orbit, Orbit):
-        raise InputError(
-            f"'com_orbit' must be an Orbit (got {type(com_orbit).__name__} {com_orbit!r})"
-        )
+    _check_orbit(com_orbit)
     t = check.real("t", t, "s")
     arm = check.positive("arm", arm, "m")
     target = check.real("target_apogee_altitude", target_apogee_altitude, "m")
@@ -443,6 +445,14 @@ def aim_spin_rate(
         target_apogee_altitude=target,
         outcome=outcome,
     )
+
+
+def _check_orbit(com_orbit: object) -> None:
+    """Refuses a ``com_orbit`` that is not an :class:`~webmbs.orbits.orbit.Orbit`."""
+    if not isinstance(com_orbit, Orbit):
+        raise InputError(
+            f"'com_orbit' must be an Orbit (got {type(com_orbit).__name__} {com_orbit!r})"
+        )
 
 
 def _apogee_radius(target: float, body_radius: float) -> float:
