@@ -87,6 +87,17 @@ def validation_headline(rows: list[dict]) -> str:
     return f"{validation_summary(rows)}\n\n{table}"
 
 
+def validation_sources(rows: list[dict]) -> str:
+    """Every check's reference and the reason for its tolerance."""
+    lines = ["| check | reference (source) | why this tolerance |", "|---|---|---|"]
+    for r in rows:
+        source, reason = (
+            cell(r.get(k) or "").replace("\n", " ") for k in ("source", "tolerance_reason")
+        )
+        lines.append(f"| `{r['name']}` | {source} | {reason} |")
+    return "\n".join(lines)
+
+
 def per_period(r: dict) -> str:
     """Wall time per orbit, or per spin for a web (and after its start-up where measured)."""
     per_spin = r.get("wall_per_spin_s")
@@ -176,6 +187,7 @@ TABLES: dict[str, tuple[str, Callable[[list[dict]], str]]] = {
     "validation table": ("validation.json", validation_table),
     "validation headline": ("validation.json", validation_headline),
     "validation summary": ("validation.json", validation_summary),
+    "validation sources": ("validation.json", validation_sources),
     "bench table": ("bench.json", bench_table),
     "bench headline": ("bench.json", bench_headline),
 }
