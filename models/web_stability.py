@@ -14,20 +14,16 @@ table of stability metrics and verdicts (``web_stability_<sweep>.png``, ``.md``,
 - ``web_mass``: the threads' mass from 0.05 kg (Dyneema, 970 kg/m^3) to 2 kg by scaling
   their density, section and stiffness E A kept (the web mass alone changes, as in a
   mass-point model), under the same robot of 0.5 kg; three spin periods.
-- ``crawl_speed``: the 0.5 kg robot's commanded speed from 0.25 to 2 m/s, the same ramps;
-  4.5 spin periods, so the slowest robot (40.5 s on the way) has arrived and the final
-  positions are the same: the speeds differ in the transient they excite (the Coriolis load
-  2 m omega v is 0.25 to 1 N against the robot's 1.25 N centrifugal load at the edge).
+- ``crawl_speed``: the 0.5 kg robot's commanded speed from 0.25 to 2 m/s, the same ramps,
+  over 4.5 spin periods (the slowest robot has arrived by then).
 - ``asymmetry``: uneven corners and threads, no robot, three spin periods, three tables
   (``web_stability_asymmetry_<case>``): ``corners``, corner 0's satellite from 2 kg
   (balanced) to 4 kg on a web braced by corner tethers; ``threads``, the threads of the
   x < 0 half thicker than the other half's 0.5 mm by a diameter ratio of 1 to 3 (braced);
-  ``unbraced``, corner 0 from 2 to 4 kg on the plain grid, started at its rest shape. A
-  plain grid has no shear stiffness: with unequal masses it has no spin equilibrium, so the
-  first two brace it (hub-to-corner threads of the same section) and start at their
-  equilibrium; the third runs the plain grid without pretension (it snaps taut). The
-  centre of mass of an uneven web is off the hub from t = 0, so the tables give the offset
-  at the start, its largest and at the end.
+  ``unbraced``, corner 0 from 2 to 4 kg on the plain grid, started unstretched (a plain
+  grid with uneven masses has no spin equilibrium).
+
+Why the sweeps are built so, and what the full runs showed: docs/design/studies.md.
 
 python models/web_stability.py [--sweep NAME ...] [--quick] [--out DIR]
 
@@ -38,6 +34,7 @@ import argparse
 import dataclasses
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -156,7 +153,7 @@ def asymmetry(quick: bool) -> list[Sweep]:
 SWEEPS = {f.__name__: f for f in (robot_mass, web_mass, crawl_speed, asymmetry)}
 
 
-def run(sweep: Sweep, out) -> None:
+def run(sweep: Sweep, out: Path) -> None:
     """Run one sweep, print its cases and table, write its plot and tables into ``out``."""
     result = stability_sweep(
         sweep.parameter,
