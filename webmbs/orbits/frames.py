@@ -344,7 +344,7 @@ class CoRotatingFrame:
         return self.from_base(t, *self.base.from_inertial(t, r, v_))
 
     def earth_position(self, t: float) -> np.ndarray:
-        """The Earth's centre in these coordinates at time ``t`` [s] [m]."""
+        """The Earth's centre [m] in these coordinates at time ``t`` [s]."""
         return self.base_from_engine(t).T @ np.array([-self.radius, 0.0, 0.0])
 
     def attitude_from_inertial(self, t: float, rotation: np.ndarray, omega: np.ndarray):

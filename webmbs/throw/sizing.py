@@ -149,7 +149,7 @@ class TetherSizing:
     # -- loads -----------------------------------------------------------------------------
 
     def tension(self, s: float | np.ndarray) -> np.ndarray:
-        """T(s) = Omega^2 [m L + rho A (L^2 - s^2) / 2] [N] at ``s`` [m] from the root
+        """T(s) = Omega^2 (m L + rho A (L^2 - s^2) / 2) [N] at ``s`` [m] from the root
         (:func:`webmbs.analytic.tension.massive_tension_profile`)."""
         return massive_tension_profile(
             s, self.spin_rate**2, self.payload_mass, self.arm_length, self.mass_per_length
