@@ -1,4 +1,4 @@
-"""``webmbs bench`` on both cores (issue 7): a case rerun on 2 Exudyn threads, and a study
+"""``webmbs bench`` on both cores: a case rerun on 2 Exudyn threads, and a study
 of identical-cost cases on 1 and on 2 Dask worker processes. The row keys are described in
 :mod:`webmbs.bench.runner`; these functions are called from it."""
 
@@ -165,13 +165,16 @@ def _index(record) -> int:
 
 
 def run_study_case(case: StudyBenchCase, repeat: int = 1) -> dict[str, Any]:
-    """Best of ``repeat`` studies on 1 worker and on ``case.workers`` (alternating): wall
-    times (cluster start included), ``speedup_2_workers``, the mean time of one case in
-    its worker (``case_wall_1_worker_s``, ``case_wall_2_workers_s``), and whether both
-    gave the same metrics (``workers_identical``). The row holds every key of
-    :func:`run_case`'s rows (``wall_s``: the ``workers``-worker study; the floor and thread
-    comparisons None)."""
-    from webmbs.bench.runner import AFTER_STARTUP_KEYS, BASELINE, _rss_mb, _scipy_baseline
+    """Best of ``repeat`` studies on 1 worker and on ``case.workers`` (alternating).
+
+    Returns:
+        The row: wall times (cluster start included), ``speedup_2_workers``, the mean time
+        of one case in its worker (``case_wall_1_worker_s``, ``case_wall_2_workers_s``), and
+        whether both gave the same metrics (``workers_identical``). The row holds every key
+        of :func:`~webmbs.bench.runner.run_case`'s rows (``wall_s``: the
+        ``workers``-worker study; the floor and thread comparisons None).
+    """
+    from webmbs.bench.runner import _rss_mb, _scipy_baseline
     from webmbs.web.study import explicit_solver
 
     web, model = _study_model(case)
@@ -184,6 +187,20 @@ def run_study_case(case: StudyBenchCase, repeat: int = 1) -> dict[str, Any]:
 
     rss_before = _rss_mb()
     load = os.getloadavg()[0]
+    walls, tables = _best_studies(case, repeat)
+    sim_time = case.cases * steps_per_case * solver.step
+    steps = case.cases * steps_per_case
+    baseline = min(_scipy_baseline(sim_time) for _ in range(repeat))
+    timing = {"sim_time_s": sim_time, "steps": steps, "baseline": baseline}
+    out = _study_row(case, web, model, solver, walls[case.workers], timing, rss_before)
+    out.update(_workers_keys(case, walls, tables))
+    out["cpu_load_1min"] = load
+    return out
+
+
+def _best_studies(case: StudyBenchCase, repeat: int) -> tuple[dict[int, float], dict[int, Any]]:
+    """The best wall time [s] of ``repeat`` studies on 1 and on ``case.workers`` workers, and
+    the table of that study, by number of workers."""
     walls: dict[int, float] = {}
     tables: dict[int, Any] = {}
     for _ in range(repeat):
@@ -191,20 +208,25 @@ def run_study_case(case: StudyBenchCase, repeat: int = 1) -> dict[str, Any]:
             wall, table = _run_study_once(case, workers)
             if workers not in walls or wall < walls[workers]:
                 walls[workers], tables[workers] = wall, table
-    one, many = walls[1], walls[case.workers]
+    return walls, tables
 
-    def metrics(table) -> str:  # repr: NaN metrics compare equal
-        return repr([sorted(r.metrics.items()) for r in sorted(table.records, key=_index)])
 
-    def case_wall(workers: int) -> float:  # mean time in the case function on a worker
-        return float(np.mean([r.wall_time for r in tables[workers].records]))
+def _study_row(
+    case: StudyBenchCase,
+    web: Any,
+    model: Any,
+    solver: Any,
+    many: float,
+    timing: dict[str, float],
+    rss_before: float,
+) -> dict[str, Any]:
+    """The keys every benchmark row has, for the study of ``many`` [s] on ``case.workers``."""
+    from webmbs.bench.runner import AFTER_STARTUP_KEYS, BASELINE, _rss_mb
 
-    sim_time = case.cases * steps_per_case * solver.step
-    steps = case.cases * steps_per_case
-    baseline = min(_scipy_baseline(sim_time) for _ in range(repeat))
+    sim_time, steps, baseline = timing["sim_time_s"], timing["steps"], timing["baseline"]
     net = model.network()
     orbit_period = web.orbit.period
-    out = {
+    return {
         "name": case.name,
         "description": case.description,
         "frame": "orbital",
@@ -236,6 +258,22 @@ def run_study_case(case: StudyBenchCase, repeat: int = 1) -> dict[str, Any]:
         "threads": 1,
         **dict.fromkeys(THREAD_KEYS),
         **dict.fromkeys(AFTER_STARTUP_KEYS),
+    }
+
+
+def _workers_keys(
+    case: StudyBenchCase, walls: dict[int, float], tables: dict[int, Any]
+) -> dict[str, Any]:
+    """The comparison of 1 and ``case.workers`` workers: walls, speed-up, time per case."""
+    one, many = walls[1], walls[case.workers]
+
+    def metrics(table) -> str:  # repr: NaN metrics compare equal
+        return repr([sorted(r.metrics.items()) for r in sorted(table.records, key=_index)])
+
+    def case_wall(workers: int) -> float:  # mean time in the case function on a worker
+        return float(np.mean([r.wall_time for r in tables[workers].records]))
+
+    return {
         "cases": case.cases,
         "workers": case.workers,
         "wall_1_worker_s": one,
@@ -244,9 +282,7 @@ def run_study_case(case: StudyBenchCase, repeat: int = 1) -> dict[str, Any]:
         "case_wall_1_worker_s": case_wall(1),
         f"case_wall_{case.workers}_workers_s": case_wall(case.workers),
         "workers_identical": metrics(tables[1]) == metrics(tables[case.workers]),
-        "cpu_load_1min": load,
     }
-    return out
 
 
 __all__ = ["STUDY_CASES", "THREAD_KEYS", "StudyBenchCase", "run_study_case", "thread_comparison"]

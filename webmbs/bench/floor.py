@@ -1,4 +1,4 @@
-"""``webmbs bench`` against the compiled floor (:mod:`webmbs.bench.numba_floor`, issue 7): the
+"""``webmbs bench`` against the compiled floor (:mod:`webmbs.bench.numba_floor`): the
 cost per RK44 step of webmbs and of the floor at the same step, and the wall time per orbit of
 both at equal accuracy. The row keys are described in :mod:`webmbs.bench.runner`, which calls
 these."""

@@ -1,7 +1,7 @@
 """The compiled floor: a benchmark's lumped-mass model as a tight numba RK4 loop.
 
-Issue 7 asks how far webmbs's cost per step is from the cheapest code that could integrate
-the same model. The floor is that code: the point masses and tension-only spring-dampers of
+How far is webmbs's cost per step from the cheapest code that could integrate the same
+model? The floor is that code: the point masses and tension-only spring-dampers of
 a :class:`~webmbs.model.network.PointMassNetwork`, with exactly the loads Exudyn applies
 (:mod:`webmbs.engine.builder`), advanced by a fixed-step classic RK4 written as a
 ``numba.njit`` loop over plain arrays. It is a benchmark baseline only; the models stay in

@@ -16,7 +16,7 @@ bodies, motors, reels, robots; ``floor_note`` says why). Cases with an
 ``accuracy_window`` also get ``ratio_vs_floor``: webmbs's wall per orbit over the floor's at
 its largest step that is as accurate (:func:`webmbs.bench.floor.equal_accuracy`); None elsewhere.
 
-Both cores (issue 7): every row gives the Exudyn ``threads`` its ``wall_s`` ran on (1).
+Both cores: every row gives the Exudyn ``threads`` its ``wall_s`` ran on (1).
 Cases with ``compare_threads`` rerun the same model with ``SolverSettings(threads=2)``
 (:func:`webmbs.bench.cores.thread_comparison`): ``wall_1_thread_s`` (the row's ``wall_s``),
 ``wall_2_threads_s``, ``speedup_2_threads`` and how far the two end states are apart
@@ -69,13 +69,15 @@ BASELINE = "scipy_analytic"
 
 @dataclass(frozen=True)
 class BenchCase:
+    """One benchmark: a model, how long it runs, and which comparisons its row gets."""
+
     name: str
     description: str
     build: Callable[[], wm.TetherSystem | wm.MMET]
     orbits: float
     frame: str = "orbital"
     tension_only: bool = True
-    target_wall_s: float | None = None  # issue 2 targets: dumbbell 0.05 s/orbit, tether 5 s
+    target_wall_s: float | None = None  # the wall-time target [s] (docs/design/bench.md)
     spins: float | None = None  # a web's run in its spin periods (instead of ``orbits``)
     steps: int | None = None  # a web's run as a fixed number of steps (the scaling cases)
     slack: bool = False  # a web: WebSystem.solver(slack=True) instead of its taut default
@@ -317,33 +319,65 @@ def _scipy_baseline(sim_time: float) -> float:
 
 
 def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
-    """Best of ``repeat`` runs of one case, with the scipy baseline of the same duration."""
+    """Best of ``repeat`` runs of one case, with the scipy baseline of the same duration.
+
+    Returns:
+        The case's row (the keys are described in this module's docstring).
+    """
+    sim, duration, spin_period = _simulation(case)
+    repeat = repeat if case.repeat is None else min(repeat, case.repeat)
+    rss_before = _rss_mb()
+    build_s, traj = _best_run(case, sim, duration, repeat)
+    baseline = min(_scipy_baseline(duration) for _ in range(repeat))
+    out = _row(case, sim, traj, build_s, baseline, spin_period, rss_before)
+    out.update(after_startup(case, traj, sim.orbit_period, spin_period))
+    out.update(floor_comparison(sim))
+    out["ratio_vs_floor"] = None  # measured for the cases with an accuracy window
+    if case.accuracy_window is not None and out["step_ratio_vs_floor"] is not None:
+        period = sim.orbit_period if spin_period is None else spin_period
+        out.update(equal_accuracy(sim, case.accuracy_window * period, out["wall_per_orbit_s"]))
+    out["threads"] = sim.solver.threads
+    out.update(dict.fromkeys(THREAD_KEYS))
+    if case.compare_threads:
+        out.update(thread_comparison(case, sim, duration, traj, repeat))
+    return out
+
+
+def _simulation(case: BenchCase) -> tuple[wm.Simulation, float, float | None]:
+    """The case's simulation, its duration [s] and its spin period [s] (None: a tether).
+
+    A tether runs with its default solver for ``orbits``; a web with its own solver for
+    ``steps`` steps, ``spins`` spin periods or ``orbits``.
+    """
     model = case.build()
     is_web = case.spins is not None or case.steps is not None or case.steps_per_spin is not None
     if not is_web:  # a tether: default solver, orbits
-        spin_period = None
         sim = wm.Simulation(model, frame=case.frame)
+        return sim, case.orbits * sim.orbit_period, None
+    spin_period = model.spin_period
+    solver = model.solver(
+        case.frame,
+        case.steps_per_spin,
+        slack=case.slack,
+        explicit=case.explicit,
+        co_rotating=case.co_rotating,
+    )
+    if case.steps is not None:  # a sample every ``steps`` steps
+        solver = dataclasses.replace(solver, output_interval=case.steps * solver.step)
+    sim = wm.Simulation(model, frame=case.frame, solver=solver)
+    if case.steps is not None:
+        duration = (case.startup_steps + case.steps) * solver.step
+    elif case.spins is not None:
+        duration = case.spins * spin_period
+    else:
         duration = case.orbits * sim.orbit_period
-    else:  # a web: its own solver, a time in spin periods (or orbits, or steps)
-        spin_period = model.spin_period
-        solver = model.solver(
-            case.frame,
-            case.steps_per_spin,
-            slack=case.slack,
-            explicit=case.explicit,
-            co_rotating=case.co_rotating,
-        )
-        if case.steps is not None:  # a sample every ``steps`` steps
-            solver = dataclasses.replace(solver, output_interval=case.steps * solver.step)
-        sim = wm.Simulation(model, frame=case.frame, solver=solver)
-        if case.steps is not None:
-            duration = (case.startup_steps + case.steps) * solver.step
-        elif case.spins is not None:
-            duration = case.spins * spin_period
-        else:
-            duration = case.orbits * sim.orbit_period
-    repeat = repeat if case.repeat is None else min(repeat, case.repeat)
-    rss_before = _rss_mb()
+    return sim, duration, spin_period
+
+
+def _best_run(
+    case: BenchCase, sim: wm.Simulation, duration: float, repeat: int
+) -> tuple[float, engine.Trajectory]:
+    """The build time [s] and the trajectory of the fastest of ``repeat`` runs."""
     best = None
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -360,8 +394,19 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
             raise wm.SimulationError(f"benchmark {case.name} {traj.status}")
         if best is None or traj.wall_time < best[1].wall_time:
             best = (build_s, traj)
-    build_s, traj = best
-    baseline = min(_scipy_baseline(duration) for _ in range(repeat))
+    return best
+
+
+def _row(
+    case: BenchCase,
+    sim: wm.Simulation,
+    traj: engine.Trajectory,
+    build_s: float,
+    baseline: float,
+    spin_period: float | None,
+    rss_before: float,
+) -> dict[str, Any]:
+    """The row's timing, size and memory keys, and its target."""
     sim_time = float(traj.time[-1])
     out = {
         "name": case.name,
@@ -392,16 +437,6 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     out["within_target"] = (
         None if case.target_wall_s is None else traj.wall_time <= case.target_wall_s
     )
-    out.update(after_startup(case, traj, sim.orbit_period, spin_period))
-    out.update(floor_comparison(sim))
-    out["ratio_vs_floor"] = None  # measured for the cases with an accuracy window
-    if case.accuracy_window is not None and out["step_ratio_vs_floor"] is not None:
-        period = sim.orbit_period if spin_period is None else spin_period
-        out.update(equal_accuracy(sim, case.accuracy_window * period, out["wall_per_orbit_s"]))
-    out["threads"] = sim.solver.threads
-    out.update(dict.fromkeys(THREAD_KEYS))
-    if case.compare_threads:
-        out.update(thread_comparison(case, sim, duration, traj, repeat))
     return out
 
 
@@ -445,6 +480,16 @@ def _rss_mb() -> float:
 def run_all(
     names: list[str] | None = None, repeat: int = 3, progress=print
 ) -> list[dict[str, Any]]:
+    """Run every case (or those whose name contains one of ``names``), one line each.
+
+    Args:
+        names: Parts of case names to run (None: all).
+        repeat: Best of this many runs (a case may allow fewer).
+        progress: Called with each case's one-line summary (None: quiet).
+
+    Returns:
+        The rows, in the order of :data:`CASES` then the study cases.
+    """
     rows = []
     for case in (*CASES, *STUDY_CASES):
         if names and not any(n in case.name for n in names):
@@ -473,6 +518,7 @@ def _cores_note(row: dict[str, Any]) -> str:
 
 
 def write_json(rows: list[dict[str, Any]], path: Path) -> Path:
+    """Write the rows as a JSON list to ``path`` (atomically); the path."""
     path.parent.mkdir(parents=True, exist_ok=True)
     atomic_write(path, lambda fh: fh.write(json.dumps(rows, indent=2)), mode="w")
     return path
