@@ -125,9 +125,11 @@ class LineStart:
     """Initial kinematics of a straight tether line whose centre of mass is on an orbit.
 
     Attributes:
-        com_position, com_velocity: inertial state of the centre of mass [m], [m/s].
+        com_position: inertial position of the centre of mass [m].
+        com_velocity: inertial velocity of the centre of mass [m/s].
         basis: LVLH basis at t = 0 (columns x, y, z, inertial axes).
-        direction, direction_rate: u and its inertial rate in LVLH components [-], [1/s].
+        direction: u in LVLH components [-].
+        direction_rate: u's inertial rate in LVLH components [1/s].
         axial_rate_sq: centripetal plus gravity-gradient pull per unit length and mass
             along the line, |du/dt|^2 + (mu / R^3)(3 u_x^2 - 1) [1/s^2] (0 without
             prestretch).

@@ -36,6 +36,7 @@ from webmbs.model.attitude import (
 from webmbs.model.bodies import PointMass, RigidBody
 from webmbs.model.deployment import Reel
 from webmbs.model.events import Release, release_cut
+from webmbs.model.kinds import check_kinds
 from webmbs.model.network import (
     BodyState,
     BodyTorque,
@@ -80,7 +81,8 @@ class MotorDrive:
         source: the torque-speed law (``torque(relative_speed)`` [N m]).
         counter_inertia: inertia of the stator/outrigger about the spin axis [kg m^2]; it
             takes the reaction torque and counter-rotates.
-        on_time, off_time: the motor runs for on_time <= t < off_time [s].
+        on_time: the motor runs for on_time <= t < off_time [s].
+        off_time: see ``on_time`` [s].
         eclipse: if given, the motor is off while the facility is in shadow.
         max_relative_speed: the motor switches off above this rotor-stator speed [rad/s].
         update_interval: the drive's control period: it reads the speeds and the eclipse
@@ -173,8 +175,9 @@ class MMET:
         orbit: the osculating orbit of the whole system's centre of mass at t = 0.
         facility: the rotor (mass, principal inertia; its z axis is the spin axis).
         tether: the tether of arm A (and of arm B unless ``tether_b`` is given).
-        payload_a, payload_b: the tip masses; ``payload_a=None`` puts the facility at end A
-            of a single tether (the asymmetric MMET with the facility at one end).
+        payload_a: the tip mass of arm A; None puts the facility at end A of a single
+            tether (the asymmetric MMET with the facility at one end).
+        payload_b: the tip mass of arm B.
         hub_radius: distance of each attachment from the facility's centre [m].
         drive: the motor, or None for a free-spinning MMET.
         attitude: direction of the line from payload A to payload B (psi, alpha) and its
@@ -254,17 +257,16 @@ class MMET:
                 f"'payload_a' must be a PointMass, or None for a facility at end A "
                 f"(got {type(self.payload_a).__name__})"
             )
-        for name, kind in [
-            ("orbit", Orbit),
-            ("facility", RigidBody),
-            ("tether", Tether),
-            ("payload_b", PointMass),
-            ("attitude", Attitude),
-        ]:
-            if not isinstance(getattr(self, name), kind):
-                raise InputError(
-                    f"'{name}' must be a {kind.__name__} (got {type(getattr(self, name)).__name__})"
-                )
+        check_kinds(
+            self,
+            [
+                ("orbit", Orbit),
+                ("facility", RigidBody),
+                ("tether", Tether),
+                ("payload_b", PointMass),
+                ("attitude", Attitude),
+            ],
+        )
         object.__setattr__(self, "hub_radius", v.positive("hub_radius", self.hub_radius, "m"))
         if self.drive is not None and not isinstance(self.drive, MotorDrive):
             raise InputError(

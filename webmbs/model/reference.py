@@ -12,7 +12,8 @@ A model script (:mod:`webmbs.cli.modelscript`) takes the entries of its ``PARAME
 table from :data:`TETHER_PARAMETERS` or :data:`MMET_PARAMETERS` with its own defaults
 (:func:`tether_parameters`, :func:`mmet_parameters`), and builds its model from the values
 with :func:`tether_system` or :func:`mmet_system`: one name, unit and description per knob
-across the scripts, and no model rebuilt field by field.
+across the scripts, and no model rebuilt field by field. The public path of these names is
+:mod:`webmbs.model`.
 """
 
 from __future__ import annotations
@@ -216,20 +217,3 @@ def reference_mmet(**changes: Any) -> MMET:
     if "drive" not in changes:
         changes["drive"] = motor_drive(p)
     return mmet_system(p, **changes)
-
-
-__all__ = [
-    "MMET_PARAMETERS",
-    "REFERENCE_SUN_DIRECTION",
-    "TETHER_PARAMETERS",
-    "material_tether",
-    "mmet_orbit",
-    "mmet_parameters",
-    "mmet_system",
-    "mmet_tether",
-    "motor_drive",
-    "reference_dumbbell",
-    "reference_mmet",
-    "tether_parameters",
-    "tether_system",
-]

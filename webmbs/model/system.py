@@ -25,6 +25,7 @@ from webmbs.model.attitude import (
 from webmbs.model.bodies import PointMass
 from webmbs.model.deployment import Reel
 from webmbs.model.events import Release, release_cut
+from webmbs.model.kinds import check_kinds
 from webmbs.model.network import (
     LengthDrive,
     PointMassNetwork,
@@ -73,17 +74,16 @@ class TetherSystem:
                 raise InputError(
                     f"'releases' must be Release('end_a' or 'end_b', ...) records (got {r!r})"
                 )
-        for name, kind in [
-            ("orbit", Orbit),
-            ("tether", Tether),
-            ("end_a", PointMass),
-            ("end_b", PointMass),
-            ("attitude", Attitude),
-        ]:
-            if not isinstance(getattr(self, name), kind):
-                raise InputError(
-                    f"'{name}' must be a {kind.__name__} (got {type(getattr(self, name)).__name__})"
-                )
+        check_kinds(
+            self,
+            [
+                ("orbit", Orbit),
+                ("tether", Tether),
+                ("end_a", PointMass),
+                ("end_b", PointMass),
+                ("attitude", Attitude),
+            ],
+        )
 
     @property
     def total_mass(self) -> float:
