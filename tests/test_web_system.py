@@ -296,3 +296,25 @@ def test_solver_suits_the_spin(leo, mesh):
     assert explicit.output_interval == pytest.approx(period / 100)
     with pytest.raises(InputError, match="'frame'"):
         system.solver("rotating")
+
+
+def test_the_public_path_serves_the_model_scripts_and_stays_light():
+    """``webmbs.web`` exports the reference builders, the stability verdict and sweep, and
+    is the same WebSystem as ``wm.WebSystem``; importing it does not load trimesh (its
+    exports load it on first use)."""
+    import subprocess
+    import sys
+
+    import webmbs.web as web
+
+    for name in ("reference_web", "reference_mesh", "edge_route", "square_web_system"):
+        assert callable(getattr(web, name))
+    assert web.REFERENCE_PARAMETERS["side"][:2] == (20.0, "m")
+    assert web.web_stability.__module__ == "webmbs.web.stability"
+    assert web.stability_sweep.__module__ == "webmbs.web.study"
+    assert wm.WebSystem is web.WebSystem
+    code = (
+        "import sys, webmbs.web as w; assert 'trimesh' not in sys.modules; "
+        "w.to_trimesh; assert 'trimesh' in sys.modules"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
