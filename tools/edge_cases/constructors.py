@@ -618,6 +618,11 @@ ROBOT = "from webmbs.model.robots import Robot\n"
 
 def named() -> list[Case]:
     """The constructor cases the issue names, and a few more of the same kind."""
+    return [*_named_web_graphs(), *_named_robots_and_solvers(), *_named_records()]
+
+
+def _named_web_graphs() -> list[Case]:
+    """web_from_graph with bad threads, positions, diameters, kinds, hub or cells."""
     g = f"web_from_graph({GRAPH}, {PAIRS}, {WFG_ARGS}"
     return [
         _named(
@@ -676,6 +681,12 @@ def named() -> list[Case]:
             "hub",
         ),
         _named("web_from_graph_string_cells", f"{WFG}{g}, cells='abc')", "cells"),
+    ]
+
+
+def _named_robots_and_solvers() -> list[Case]:
+    """Robots with bad paths or speeds; solver threads; releases."""
+    return [
         _named(
             "robot_path_string_01",
             f"{ROBOT}Robot('r', 0.5, '01', 0.1)",
@@ -710,6 +721,12 @@ def named() -> list[Case]:
             "simulate(dumbbell(releases=[wm.Release('end_c', time=1.0)]), 10.0)",
             ("end", "end_c"),
         ),
+    ]
+
+
+def _named_records() -> list[Case]:
+    """Materials, motors, attitudes, tethers, orbits, profiles, reels, drives and webs."""
+    return [
         _named("material_unknown", "wm.material('unobtainium')", "unobtainium"),
         _named("motor_unknown", "wm.motor('warp')", "warp"),
         _named("attitude_prestretch_string", "wm.Attitude(prestretch='no')", "prestretch"),

@@ -243,11 +243,15 @@ MOTOR = (
 
 
 def callbacks() -> list[Case]:
+    """User callbacks that fail at run time: each names its callback."""
+    return [*_callbacks_of_events(), *_callbacks_of_laws()]
+
+
+def _callbacks_of_events() -> list[Case]:
+    """Release conditions and length profiles that give NaN, raise or return an array."""
     nan_f = "lambda t: np.where(np.asarray(t) < 30.0, 1000.0 + 0.5 * np.asarray(t), np.nan)"
     raise_f = "lambda t: 1000.0 + 0.5 * np.asarray(t) + (1 / 0 if np.max(t) > 30.0 else 0.0)"
     words_len = ("length_function", "profile", "LengthFunction")
-    words_law = ("law", "force", "drum")
-    words_src = ("torque", "motor", "source")
     cond = "    res = simulate(dumbbell(releases=[wm.Release('end_b', when={w})]), 60.0)\n"
     nan_cond = cond.format(w="lambda t, *a: float('nan')") + (
         "    check(not res.metadata['cut_times_s'], "
@@ -277,6 +281,14 @@ def callbacks() -> list[Case]:
             ("rate_function", "profile", "LengthFunction"),
             "ZeroDivisionError",
         ),
+    ]
+
+
+def _callbacks_of_laws() -> list[Case]:
+    """Drum laws, tension commands, motor sources, shadows and progress callbacks that fail."""
+    words_law = ("law", "force", "drum")
+    words_src = ("torque", "motor", "source")
+    return [
         _cb(
             "drum_law_nan",
             LAW.format(body="return float('nan') if t > 10.0 else 0.4 * rate")
@@ -337,91 +349,95 @@ def callbacks() -> list[Case]:
     ]
 
 
+_DB = "simulate(dumbbell({kw}), {dur})"
+# name, code, the words its error names, the other outcomes allowed, a timeout [s] (None: default)
+_LIMITS = [
+    ("psi_rate_100", _DB.format(kw="psi_rate=100.0", dur="10.0"), "psi_rate", (), None),
+    ("psi_rate_1e3", _DB.format(kw="psi_rate=1e3", dur="10.0"), "psi_rate", (), None),
+    ("psi_rate_1e6", _DB.format(kw="psi_rate=1e6", dur="10.0"), "psi_rate", (), None),
+    (
+        "run_1e12",
+        "wm.Simulation(dumbbell()).run(1e12)",
+        ("duration", "output_interval"),
+        (),
+        None,
+    ),
+    (
+        "run_orbits_1e9",
+        "wm.Simulation(dumbbell()).run(orbits=1e9)",
+        ("orbits", "duration", "output_interval"),
+        (),
+        None,
+    ),
+    ("n_segments_1e7", _DB.format(kw="n=10**7", dur="60.0"), "n_segments", (), None),
+    ("n_segments_1e6", _DB.format(kw="n=10**6", dur="60.0"), "n_segments", (), None),
+    (
+        "n_segments_1e4_default_solver",
+        _DB.format(kw="length=20*km, n=10**4", dur="5600.0"),
+        ("n_segments", "step", "solver", "output_interval"),
+        ("accepted",),
+        90.0,
+    ),
+    (
+        "release_time_1e9",
+        "simulate(dumbbell(releases=[wm.Release('end_b', time=1e9)]), 60.0)",
+        "time",
+        ("warning",),
+        None,
+    ),
+    (
+        "release_time_past_end",
+        "simulate(dumbbell(releases=[wm.Release('end_b', time=61.0)]), 60.0)",
+        "time",
+        ("warning",),
+        None,
+    ),
+    (
+        "tether_below_surface",
+        _DB.format(kw="length=1500*km, psi=0.0, n=2", dur="60.0"),
+        ("surface", "length", "altitude", "radius"),
+        (),
+        None,
+    ),
+    (
+        "hill_eccentric",
+        "m = wm.TetherSystem(wm.Orbit(7e6, 0.3, 0, 0, 0, 0), tether(), wm.PointMass(500.0), "
+        "wm.PointMass(500.0, 'b'))\nsimulate(m, 60.0, frame='hill')",
+        ("hill", "eccentric"),
+        (),
+        None,
+    ),
+    (
+        "co_rotation_rigid",
+        "simulate(mmet(), 10.0, solver=wm.SolverSettings(method='GeneralizedAlpha', step=0.01, "
+        "output_interval=1.0, co_rotation_rate=0.05))",
+        ("co_rotat", "rigid"),
+        (),
+        None,
+    ),
+    (
+        "co_rotation_rate_1e6",
+        "simulate(dumbbell(), 10.0, solver=wm.SolverSettings(method='GeneralizedAlpha', "
+        "step=0.5, output_interval=5.0, co_rotation_rate=1e6))",
+        "co_rotation_rate",
+        ("warning",),
+        None,
+    ),
+    (
+        "profile_below_min_length",
+        "reel = wm.Reel(1000.0, profile=wm.ConstantRate(1000.0, -100.0), min_length=500.0)\n"
+        "res = simulate(dumbbell(length=20*km, n=4, reel=reel, mass_a=200.0, mass_b=20.0, "
+        "diameter=0.5e-3), 60.0)",
+        ("min_length", "length"),
+        (),
+        None,
+    ),
+]
+
+
 def limits() -> list[Case]:
     """Sizes and rates a run cannot take: refuse with the knob's name, within seconds."""
-    db = "simulate(dumbbell({kw}), {dur})"
-    spec = [
-        ("psi_rate_100", db.format(kw="psi_rate=100.0", dur="10.0"), "psi_rate", (), None),
-        ("psi_rate_1e3", db.format(kw="psi_rate=1e3", dur="10.0"), "psi_rate", (), None),
-        ("psi_rate_1e6", db.format(kw="psi_rate=1e6", dur="10.0"), "psi_rate", (), None),
-        (
-            "run_1e12",
-            "wm.Simulation(dumbbell()).run(1e12)",
-            ("duration", "output_interval"),
-            (),
-            None,
-        ),
-        (
-            "run_orbits_1e9",
-            "wm.Simulation(dumbbell()).run(orbits=1e9)",
-            ("orbits", "duration", "output_interval"),
-            (),
-            None,
-        ),
-        ("n_segments_1e7", db.format(kw="n=10**7", dur="60.0"), "n_segments", (), None),
-        ("n_segments_1e6", db.format(kw="n=10**6", dur="60.0"), "n_segments", (), None),
-        (
-            "n_segments_1e4_default_solver",
-            db.format(kw="length=20*km, n=10**4", dur="5600.0"),
-            ("n_segments", "step", "solver", "output_interval"),
-            ("accepted",),
-            90.0,
-        ),
-        (
-            "release_time_1e9",
-            "simulate(dumbbell(releases=[wm.Release('end_b', time=1e9)]), 60.0)",
-            "time",
-            ("warning",),
-            None,
-        ),
-        (
-            "release_time_past_end",
-            "simulate(dumbbell(releases=[wm.Release('end_b', time=61.0)]), 60.0)",
-            "time",
-            ("warning",),
-            None,
-        ),
-        (
-            "tether_below_surface",
-            db.format(kw="length=1500*km, psi=0.0, n=2", dur="60.0"),
-            ("surface", "length", "altitude", "radius"),
-            (),
-            None,
-        ),
-        (
-            "hill_eccentric",
-            "m = wm.TetherSystem(wm.Orbit(7e6, 0.3, 0, 0, 0, 0), tether(), wm.PointMass(500.0), "
-            "wm.PointMass(500.0, 'b'))\nsimulate(m, 60.0, frame='hill')",
-            ("hill", "eccentric"),
-            (),
-            None,
-        ),
-        (
-            "co_rotation_rigid",
-            "simulate(mmet(), 10.0, solver=wm.SolverSettings(method='GeneralizedAlpha', step=0.01, "
-            "output_interval=1.0, co_rotation_rate=0.05))",
-            ("co_rotat", "rigid"),
-            (),
-            None,
-        ),
-        (
-            "co_rotation_rate_1e6",
-            "simulate(dumbbell(), 10.0, solver=wm.SolverSettings(method='GeneralizedAlpha', "
-            "step=0.5, output_interval=5.0, co_rotation_rate=1e6))",
-            "co_rotation_rate",
-            ("warning",),
-            None,
-        ),
-        (
-            "profile_below_min_length",
-            "reel = wm.Reel(1000.0, profile=wm.ConstantRate(1000.0, -100.0), min_length=500.0)\n"
-            "res = simulate(dumbbell(length=20*km, n=4, reel=reel, mass_a=200.0, mass_b=20.0, "
-            "diameter=0.5e-3), 60.0)",
-            ("min_length", "length"),
-            (),
-            None,
-        ),
-    ]
+    spec = _LIMITS
     return [
         case(
             f"runtime/limits/{name}",
