@@ -6,8 +6,6 @@ rebound against the elastic solution and the slack web's implicit solver against
 from __future__ import annotations
 
 import importlib
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,9 +13,10 @@ import pytest
 import webmbs as wm
 from webmbs import engine
 from webmbs.errors import InputError
+from webmbs.validate import load_case_module
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
-from slack_threads import REST, SPEED, snap, snapping_pair
+_case = load_case_module("slack_threads")
+REST, SPEED, snap, snapping_pair = _case.REST, _case.SPEED, _case.snap, _case.snapping_pair
 
 GA = wm.SolverSettings(
     method="GeneralizedAlpha", step=1e-3, output_interval=0.01, spectral_radius=0.0

@@ -122,11 +122,9 @@ def test_hub_input_errors_name_the_argument(kwargs, message):
 def _boom_spin_up(boom_length):
     """The validation's web (validation/web_spin_up.py) spun hard from rest: 16 N m for
     10 s, generalised-alpha with the active set, 20 s."""
-    import sys
-    from pathlib import Path
+    from webmbs.validate import load_case_module
 
-    sys.path.insert(0, str(Path(__file__).parents[1] / "validation"))
-    from web_spin_up import boom_web
+    boom_web = load_case_module("web_spin_up").boom_web
 
     web = boom_web(16.0, 10.0, boom_length=boom_length)
     solver = web.solver("orbital", slack=True, spin_rate=0.6, steps_per_spin=500)

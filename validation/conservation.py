@@ -16,19 +16,15 @@ quantities are floored by the rounding of 7e6 m coordinates, not by the integrat
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import rigid_dumbbell, run_text
 
 import webmbs as wm
 from webmbs.results.analysis import drift_per_period
 from webmbs.units import deg
 from webmbs.validate.case import CaseResult, Context
 from webmbs.viz.plotting import compare_plot
+
+from ._common import rigid_dumbbell, run_text
 
 BELETSKY = "Beletsky & Levin 1993, ch. 2 (analytic-references.md: conserved quantities)"
 EPS = float(np.finfo(float).eps)
@@ -96,12 +92,22 @@ def run(ctx: Context) -> list[CaseResult]:
             + "; Jacobi E - n H of this run: "
             + _drift_text(inertial, "jacobi", scales["energy"]),
         ),
+        *_jacobi_cases(ctx, orbital_ga, orbital_rk, scales["energy"], common),
+    ]
+
+
+def _jacobi_cases(
+    ctx: Context, orbital_ga: wm.Results, orbital_rk: wm.Results, scale: float, common: str
+) -> list[CaseResult]:
+    """The drift of E - n H in the orbital frame, generalised-alpha and RK44, per orbit over
+    ``scale`` = (3/2) n^2 I [J]."""
+    return [
         _drift_case(
             ctx,
             "jacobi_drift_orbital",
             orbital_ga,
             "jacobi",
-            scales["energy"],
+            scale,
             "(3/2) n^2 I",
             tolerance=1e-6,
             reason="1e-6: with the default generalised-alpha (h = T/10000, spectral radius 0.8) "
@@ -117,7 +123,7 @@ def run(ctx: Context) -> list[CaseResult]:
             "jacobi_drift_orbital_rk44",
             orbital_rk,
             "jacobi",
-            scales["energy"],
+            scale,
             "(3/2) n^2 I",
             tolerance=3e-8,
             reason="3e-8: RK44 (global error O(h^4)) at the default explicit step resolves the "

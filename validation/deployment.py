@@ -23,13 +23,9 @@ gradient the reference assumes; the exact-gravity frames differ from it by O(l /
 from __future__ import annotations
 
 import dataclasses
-import sys
 from pathlib import Path
 
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import ALTITUDE, run_text, torque_free_orbit
 
 import webmbs as wm
 from webmbs import analytic
@@ -37,10 +33,13 @@ from webmbs.units import deg, km
 from webmbs.validate.case import CaseResult, Context
 from webmbs.viz.plotting import compare_plot
 
+from ._common import ALTITUDE, run_text, torque_free_orbit
+
 SOURCE = (
     "variable-length dumbbell Lagrangian, webmbs.analytic.integrate_deployment "
     "(sympy-derived; Cosmo & Lorenzini 1997 ch. 3: sin 2psi = -4c/3 for l' = c n l)"
 )
+
 MASSES = (200.0, 20.0)  # mother (with the reel) and daughter [kg]
 
 

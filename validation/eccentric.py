@@ -25,19 +25,15 @@ tether whose centre of mass is free to move):
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import rigid_dumbbell, run_text
 
 import webmbs as wm
 from webmbs import analytic
 from webmbs.units import deg, km
 from webmbs.validate.case import CaseResult, Context
 from webmbs.viz.plotting import compare_plot
+
+from ._common import rigid_dumbbell, run_text
 
 ECCENTRICITY = 0.1
 PSI0 = 10 * deg

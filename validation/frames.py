@@ -18,19 +18,15 @@ differs from Hill by (L/R)^2 only, while an unequal one differs at O(L/R).
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import rigid_dumbbell, rigid_line_of, rk44_on_grid, run_text
 
 import webmbs as wm
 from webmbs import analytic
 from webmbs.units import deg
 from webmbs.validate.case import CaseResult, Context
 from webmbs.viz.plotting import compare_plot
+
+from ._common import rigid_dumbbell, rigid_line_of, rk44_on_grid, run_text
 
 PSI0 = 10 * deg
 ENGINE = "webmbs.engine: the inertial, orbital and hill formulations of the same network"
@@ -102,43 +98,54 @@ def run(ctx: Context) -> list[CaseResult]:
         )
     )
 
-    d_ho = np.abs(psi["hill"] - psi["orbital"])
-    cases.append(
-        CaseResult(
-            name="frames_psi_hill_vs_orbital",
-            quantity="max |psi_hill - psi_orbital| / amplitude, symmetric dumbbell",
-            measured=float(d_ho.max() / amplitude),
-            reference=0.0,
-            rel_error=float(d_ho.max() / amplitude),
-            tolerance=1e-5,
-            source=ENGINE + "; size of the linearisation from webmbs.analytic.integrate_planar "
-            "(exact gravity) minus integrate_pitch (linear gradient)",
-            tolerance_reason="1e-5: Hill drops the gravity beyond the quadrupole; for equal "
-            "masses the O(L/R) octupole vanishes and the difference is O((L/R)^2), "
-            f"{np.max(np.abs(predicted_sym)) / amplitude:.2e} of the amplitude by the analytic "
-            "pair; both runs take the same generalised-alpha steps, so their integrator errors "
-            "nearly cancel",
-            detail=f"{run_text(res['hill'])} and {run_text(res['orbital'])}; {common}; "
-            f"analytic exact - linear: {np.max(np.abs(predicted_sym)) / amplitude:.3e}",
-            plots=(
-                str(
-                    compare_plot(
-                        ctx.plot_path("frames_psi_hill_vs_orbital"),
-                        "psi_hill - psi_orbital, symmetric dumbbell",
-                        [
-                            (x, (psi["hill"] - psi["orbital"]) / deg, "Exudyn: hill - orbital"),
-                            (x, -predicted_sym / deg, "analytic: linear - exact gravity"),
-                        ],
-                        "time [orbits]",
-                        "difference [deg]",
-                    )
-                ),
-            ),
-        )
-    )
+    cases.append(_hill_vs_orbital(ctx, res, amplitude, x, predicted_sym, common))
     cases.append(_asymmetric_hill(ctx, orbits))
     cases.append(_tension_case(ctx, system, res, orbits, common))
     return cases
+
+
+def _hill_vs_orbital(
+    ctx: Context,
+    res: dict[str, wm.Results],
+    amplitude: float,
+    x: np.ndarray,
+    predicted_sym: np.ndarray,
+    common: str,
+) -> CaseResult:
+    """psi in the Hill frame against the orbital frame: the linearised gravity's effect."""
+    psi = {f: r["psi"].values for f, r in res.items()}
+    d_ho = np.abs(psi["hill"] - psi["orbital"])
+    return CaseResult(
+        name="frames_psi_hill_vs_orbital",
+        quantity="max |psi_hill - psi_orbital| / amplitude, symmetric dumbbell",
+        measured=float(d_ho.max() / amplitude),
+        reference=0.0,
+        rel_error=float(d_ho.max() / amplitude),
+        tolerance=1e-5,
+        source=ENGINE + "; size of the linearisation from webmbs.analytic.integrate_planar "
+        "(exact gravity) minus integrate_pitch (linear gradient)",
+        tolerance_reason="1e-5: Hill drops the gravity beyond the quadrupole; for equal "
+        "masses the O(L/R) octupole vanishes and the difference is O((L/R)^2), "
+        f"{np.max(np.abs(predicted_sym)) / amplitude:.2e} of the amplitude by the analytic "
+        "pair; both runs take the same generalised-alpha steps, so their integrator errors "
+        "nearly cancel",
+        detail=f"{run_text(res['hill'])} and {run_text(res['orbital'])}; {common}; "
+        f"analytic exact - linear: {np.max(np.abs(predicted_sym)) / amplitude:.3e}",
+        plots=(
+            str(
+                compare_plot(
+                    ctx.plot_path("frames_psi_hill_vs_orbital"),
+                    "psi_hill - psi_orbital, symmetric dumbbell",
+                    [
+                        (x, (psi["hill"] - psi["orbital"]) / deg, "Exudyn: hill - orbital"),
+                        (x, -predicted_sym / deg, "analytic: linear - exact gravity"),
+                    ],
+                    "time [orbits]",
+                    "difference [deg]",
+                )
+            ),
+        ),
+    )
 
 
 def _asymmetric_hill(ctx: Context, orbits: float) -> CaseResult:

@@ -8,19 +8,15 @@ runs the elastic MMET (rigid facility, tension-only tethers, motor against a sta
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import run_text
 
 import webmbs as wm
 from webmbs import analytic
 from webmbs.units import deg, km
 from webmbs.validate.case import CaseResult, Context
 from webmbs.viz.plotting import compare_plot
+
+from ._common import run_text
 
 INCLINATION = 51.6 * deg
 THETA0 = 30 * deg  # start away from the node line, where the 5-DOF coordinates are singular

@@ -9,13 +9,7 @@ point-mass gravity is :mod:`webmbs.analytic.planar`.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import rigid_dumbbell, rigid_line_of
 
 import webmbs as wm
 from webmbs import analytic
@@ -23,6 +17,8 @@ from webmbs.results.analysis import mean_period
 from webmbs.units import deg
 from webmbs.validate.case import CaseResult, Context
 from webmbs.viz.plotting import compare_plot
+
+from ._common import rigid_dumbbell, rigid_line_of
 
 BELETSKY = "Beletsky & Levin 1993, ch. 2 (analytic-references.md: rigid dumbbell)"
 

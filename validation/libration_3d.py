@@ -18,19 +18,15 @@ initial state it must give the same tether direction u(t).
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import rigid_dumbbell, run_text
 
 import webmbs as wm
 from webmbs import analytic
 from webmbs.units import deg
 from webmbs.validate.case import CaseResult, Context
 from webmbs.viz.plotting import compare_plot
+
+from ._common import rigid_dumbbell, run_text
 
 PSI0, ALPHA0 = 20 * deg, 15 * deg
 SOURCE = (

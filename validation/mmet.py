@@ -8,13 +8,7 @@ T(s) = Omega^2 [m L + rho A (L^2 - s^2)/2] (analytic-references.md, Tension).
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import run_text
 
 import webmbs as wm
 from webmbs import analytic
@@ -24,6 +18,8 @@ from webmbs.orbits.eclipse import Eclipse, shadow_intervals
 from webmbs.units import km
 from webmbs.validate.case import CaseResult, Context
 from webmbs.viz.plotting import compare_plot
+
+from ._common import run_text
 
 TAU = 20.0  # motor torque [N m]
 STATOR = 1e3  # counter-inertia [kg m^2]

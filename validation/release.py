@@ -8,13 +8,7 @@ radius: 6 L above the release point), exact form in webmbs.throw.release.hanging
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import run_text
 
 import webmbs as wm
 from webmbs.model.events import Release
@@ -22,6 +16,8 @@ from webmbs.throw.release import hanging_release
 from webmbs.units import km
 from webmbs.validate.case import CaseResult, Context
 from webmbs.viz.plotting import compare_plot
+
+from ._common import run_text
 
 ARM = 10 * km  # length of the hanging tether [m]
 

@@ -31,13 +31,9 @@ segment, largest relative to the smallest tension, at the outermost segment.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import AxialModeStart, rigid_dumbbell, run_text
 
 import webmbs as wm
 from webmbs import analytic
@@ -45,6 +41,8 @@ from webmbs.results.analysis import convergence_order, mean_period
 from webmbs.units import deg, km
 from webmbs.validate.case import CaseResult, Context
 from webmbs.viz.plotting import compare_plot
+
+from ._common import AxialModeStart, rigid_dumbbell, run_text
 
 BELETSKY = "Beletsky & Levin 1993, ch. 2; Cosmo & Lorenzini 1997, ch. 1 (analytic-references.md)"
 
@@ -150,12 +148,27 @@ def _spinning(ctx: Context, orbits: float) -> CaseResult:
     )
 
 
-def _massive_profile(ctx: Context, orbits: float) -> list[CaseResult]:
+@dataclass(frozen=True)
+class _MassiveSweep:
+    """The hanging massive tether at each number of segments: the settled profiles, the
+    errors against the parabola [N] and relative, the derived relative error, the
+    sample-to-sample spread, and the run text of the last run."""
+
+    sizes: list[int]
+    profiles: list[tuple[np.ndarray, np.ndarray]]
+    abs_err: list[float]
+    rel_err: list[float]
+    predicted: list[float]
+    spreads: list[float]
+    steps: str
+
+
+def _massive_sweep(orbit: wm.Orbit, orbits: float, sizes: list[int]) -> _MassiveSweep:
+    """Run the hanging tether (L = 2 km, lambda = 0.1 kg/m, 100 kg ends, E A = 1e6 N) in the
+    Hill frame at each number of segments in ``sizes``."""
     length, lam, m_end, ea = 2 * km, 0.1, 100.0, 1e6
-    orbit = wm.Orbit.circular(altitude=400 * km)
     n = orbit.mean_motion
     arm = length / 2
-    sizes = [4, 8, 16, 32]
     profiles, abs_err, rel_err, predicted, spreads = [], [], [], [], []
     steps = ""
     for N in sizes:
@@ -185,6 +198,22 @@ def _massive_profile(ctx: Context, orbits: float) -> list[CaseResult]:
         rel_err.append(float(np.max(np.abs(tension - ref) / ref)))
         predicted.append(float(np.max(3 * n * n * lam * delta**2 / 8 / ref)))
         spreads.append(float(np.max(res["tension"].values[settled].std(axis=0) / ref)))
+    return _MassiveSweep(sizes, profiles, abs_err, rel_err, predicted, spreads, steps)
+
+
+def _massive_profile(ctx: Context, orbits: float) -> list[CaseResult]:
+    length, lam, m_end = 2 * km, 0.1, 100.0
+    orbit = wm.Orbit.circular(altitude=400 * km)
+    n = orbit.mean_motion
+    arm = length / 2
+    sizes = [4, 8, 16, 32]
+    sweep = _massive_sweep(orbit, orbits, sizes)
+    profiles, abs_err, rel_err, predicted = (
+        sweep.profiles,
+        sweep.abs_err,
+        sweep.rel_err,
+        sweep.predicted,
+    )
     s_fine = np.linspace(-arm, arm, 201)
     parabola = analytic.massive_tension_profile(np.abs(s_fine), 3 * n * n, m_end, arm, lam)
     curves = [(s_fine, parabola, "3 n^2 [m L_a + lambda (L_a^2 - s^2)/2]")]
@@ -208,13 +237,27 @@ def _massive_profile(ctx: Context, orbits: float) -> list[CaseResult]:
         "log10 N",
         "log10 max relative error",
     )
+    return _massive_cases(sweep, orbits, order, (str(plot_profile), str(plot_order)))
+
+
+def _massive_cases(
+    sweep: _MassiveSweep, orbits: float, order: float, plots: tuple[str, str]
+) -> list[CaseResult]:
+    """The finest profile's error and the observed convergence order of the sweep."""
+    sizes, abs_err, rel_err, predicted, spreads = (
+        sweep.sizes,
+        sweep.abs_err,
+        sweep.rel_err,
+        sweep.predicted,
+        sweep.spreads,
+    )
     table = ", ".join(
         f"N={N}: {e:.4e} (derived {p:.4e})"
         for N, e, p in zip(sizes, rel_err, predicted, strict=True)
     )
     common = (
-        f"{steps}, {orbits:g} orbit from rest length (prestretch=False), damping ratio 0.3, "
-        f"tension averaged over the last 2/3 of the run; L = 2 km, lambda = 0.1 kg/m, end "
+        f"{sweep.steps}, {orbits:g} orbit from rest length (prestretch=False), damping ratio "
+        f"0.3, tension averaged over the last 2/3 of the run; L = 2 km, lambda = 0.1 kg/m, end "
         f"masses 100 kg, E A = 1e6 N (root strain 6e-7)"
     )
     finest = CaseResult(
@@ -232,7 +275,7 @@ def _massive_profile(ctx: Context, orbits: float) -> list[CaseResult]:
         "changes the geometry by < 1e-6, and the residual sample-to-sample tension spread "
         f"(max std {spreads[-1]:.1e}) is averaged over ~600 samples",
         detail=f"{common}; {table}; max sample std / T at N=32: {spreads[-1]:.2e}",
-        plots=(str(plot_profile),),
+        plots=(plots[0],),
     )
     order_case = CaseResult(
         name="massive_tension_convergence_order",
@@ -250,7 +293,7 @@ def _massive_profile(ctx: Context, orbits: float) -> list[CaseResult]:
         detail=f"{common}; max absolute errors "
         + ", ".join(f"{e:.4e} N" for e in abs_err)
         + f"; relative: {table}",
-        plots=(str(plot_order),),
+        plots=(plots[1],),
     )
     return [finest, order_case]
 

@@ -20,19 +20,15 @@ Sources:
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import run_text, torque_free_orbit
 
 import webmbs as wm
 from webmbs.model.bodies import RigidBody
 from webmbs.model.mmet import ConstantTorque, MotorDrive
 from webmbs.validate.case import CaseResult, Context
 from webmbs.web import WebSystem, square_web
+
+from ._common import run_text, torque_free_orbit
 
 STATOR = 200.0  # [kg m^2]
 BOOM = 6.5  # [m], the corners are at 5 sqrt(2) = 7.07 m
@@ -126,22 +122,28 @@ def run(ctx: Context) -> list[CaseResult]:
             + ", ".join(f"{x:.6f}" for x in rates)
             + f"; I = {inertia:.4f} kg m^2",
         ),
-        CaseResult(
-            name="boom_hub_spin_up_from_rest_deployed",
-            quantity="smallest radius of gyration of the net over the last 10 s vs its rest "
-            "shape's",
-            measured=smallest,
-            reference=rest_gyration,
-            rel_error=abs(smallest - rest_gyration) / rest_gyration,
-            tolerance=2e-2,
-            source="spinning keeps the net at its rest size, threads taut at strains ~1e-5; "
-            "tied to the rim instead of booms the same net is pulled onto the hub (README)",
-            tolerance_reason="2e-2: the corners (99 % of the net's mass) hang on 0.57 m ties "
-            "from the boom tips and swing on them as the net sloshes; a tie 30 deg off "
-            "radial brings its corner in by 1 % (measured 7e-5, quick 4.5e-4; the rim-tied "
-            "net of tests/test_web_hub.py collapses to a fraction of its size)",
-            detail=f"{common}; slack threads over the last 10 s {slack:.1%} of samples "
-            f"(the sloshing: axial damping does not reach the net's in-plane swing); peak "
-            f"tension {float(res['tension'].values.max()):.3f} N",
-        ),
+        _deployed_case(smallest, rest_gyration, slack, res, common),
     ]
+
+
+def _deployed_case(
+    smallest: float, rest_gyration: float, slack: float, res: wm.Results, common: str
+) -> CaseResult:
+    """The net's smallest radius of gyration [m] after the spin-up against its rest shape's."""
+    return CaseResult(
+        name="boom_hub_spin_up_from_rest_deployed",
+        quantity="smallest radius of gyration of the net over the last 10 s vs its rest shape's",
+        measured=smallest,
+        reference=rest_gyration,
+        rel_error=abs(smallest - rest_gyration) / rest_gyration,
+        tolerance=2e-2,
+        source="spinning keeps the net at its rest size, threads taut at strains ~1e-5; "
+        "tied to the rim instead of booms the same net is pulled onto the hub (README)",
+        tolerance_reason="2e-2: the corners (99 % of the net's mass) hang on 0.57 m ties "
+        "from the boom tips and swing on them as the net sloshes; a tie 30 deg off "
+        "radial brings its corner in by 1 % (measured 7e-5, quick 4.5e-4; the rim-tied "
+        "net of tests/test_web_hub.py collapses to a fraction of its size)",
+        detail=f"{common}; slack threads over the last 10 s {slack:.1%} of samples "
+        f"(the sloshing: axial damping does not reach the net's in-plane swing); peak "
+        f"tension {float(res['tension'].values.max()):.3f} N",
+    )

@@ -27,14 +27,10 @@ about a central body of 1e-8 of the Earth's mu, so the gravity gradient, (n/omeg
 
 from __future__ import annotations
 
-import sys
 from dataclasses import replace
-from pathlib import Path
+from typing import Any
 
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _common import run_text, torque_free_orbit
 
 import webmbs as wm
 from webmbs.catalogue.materials import Material
@@ -50,12 +46,15 @@ from webmbs.web import (
     web_from_graph,
 )
 
+from ._common import run_text, torque_free_orbit
+
 OMEGA = 1.0  # spin rate [rad/s]
 SOURCE_T = "T(r) = m omega^2 L + lambda omega^2 (L^2 - r^2)/2 (McKenzie 2010, ch. 6)"
 SOURCE_H = (
     "no external torque: angular momentum about the centre of mass is constant "
     "(analytic-references.md, 'Spinning webs and crawlers')"
 )
+
 # the compliant cable of _star (E = 1e9 Pa, Dyneema's density): k = E A / l keeps the RK44
 # step in milliseconds, so webs with robots (a mass matrix rebuilt every step) stay cheap
 COMPLIANT = Material(
@@ -490,50 +489,8 @@ def _midline_convergence(ctx: Context) -> list[CaseResult]:
     divisions = (4, 8, 16, 32) if ctx.quick else (4, 8, 16, 32, 64)
     rows = []
     for n in divisions:
-        spacing = side / n
-        # the same net at every division count: a thread stands for a strip of the web of
-        # its spacing, A = t h (t = 2.5 um of Dyneema), so the areal density 2 rho t and the
-        # stiffness per width E t stay fixed; with one thread diameter for all, refining
-        # would add thread (mass ~ n) and nothing would converge
-        mesh = square_web(
-            side,
-            n,
-            material="dyneema",
-            thread_diameter=float(np.sqrt(4.0 * thickness * spacing / np.pi)),
-        )
-        eq = centrifugal_equilibrium(
-            mesh, OMEGA, node_masses={**{c: corner for c in mesh.corners}, mesh.hub: hub}
-        )
-        x = eq.positions[:, :2]
-        right = mesh.positions[:, 0] > 1e-9 * side  # the free body: the half x > 0
-        i, j = mesh.threads[:, 0], mesh.threads[:, 1]
-        cut = np.flatnonzero(right[i] != right[j])
-        inner = np.where(right[j[cut]], i[cut], j[cut])  # the cut threads' ends at x = 0
-        outer = np.where(right[j[cut]], j[cut], i[cut])
-        e = x[inner] - x[outer]
-        e /= np.linalg.norm(e, axis=1)[:, None]
-        pull = -float(eq.tensions[cut] @ e[:, 0])  # the threads pull the half inward
-        load = OMEGA**2 * float(eq.masses[right] @ x[right, 0])
-        centre = _thread_between(mesh, mesh.hub, _node_at(mesh, spacing, 0.0))
-        c1 = mesh.corners[1]  # (L/2, -L/2)
-        corner_k = _thread_between(mesh, c1, _node_at(mesh, side / 2 - spacing, -side / 2))
-        mid_edge = _thread_between(
-            mesh, _node_at(mesh, 0.0, -side / 2), _node_at(mesh, spacing, -side / 2)
-        )
-        rows.append(
-            {
-                "n": n,
-                "pull": pull,
-                "load": load,
-                "balance": abs(pull / load - 1.0),
-                "balance_tol": int(right.sum()) * eq.residual / load + 1e-12,
-                "width": float(eq.tensions[centre]) / spacing,
-                "corner": float(eq.tensions[corner_k]),
-                "corner_stress": float(eq.tensions[corner_k] / mesh.thread_area[corner_k]),
-                "mid_edge": float(eq.tensions[mid_edge]),
-                "strain": float(eq.strain.max()),
-            }
-        )
+        row, mesh = _midline_row(n, side, corner, hub, thickness)
+        rows.append(row)
     rho = float(mesh.thread_density[0])
     modulus = float(mesh.thread_modulus[0])
     sigma = 2.0 * rho * thickness  # areal density of the net [kg/m^2]
@@ -573,6 +530,84 @@ def _midline_convergence(ctx: Context) -> list[CaseResult]:
         "midline resultant [N]",
     )
     stress = ", ".join(f"{r['corner_stress'] / 1e6:.3g}" for r in rows)
+    fit = {
+        "pull_inf": pull_inf,
+        "width_inf": width_inf,
+        "pulls": pulls,
+        "d": d,
+        "ratios": ratios,
+        "order": order,
+        "converging": converging,
+        "rich": rich,
+        "rich_width": rich_width,
+        "n_f": n_f,
+        "eps_edge": eps_edge,
+        "stretch": stretch,
+    }
+    return [
+        *_midline_balance_cases(rows, fit, divisions, (common, seq, stress), plot),
+        *_midline_limit_cases(rows, fit, common),
+    ]
+
+
+def _midline_row(
+    n: int, side: float, corner: float, hub: float, thickness: float
+) -> tuple[dict, Any]:
+    """The spin equilibrium of the square net at ``n`` divisions: the midline's pull and
+    load [N], their balance, the tension per width at the centre [N/m], the corner and
+    mid-edge threads' tensions [N] and the largest strain; and the mesh."""
+    spacing = side / n
+    # the same net at every division count: a thread stands for a strip of the web of
+    # its spacing, A = t h (t = 2.5 um of Dyneema), so the areal density 2 rho t and the
+    # stiffness per width E t stay fixed; with one thread diameter for all, refining
+    # would add thread (mass ~ n) and nothing would converge
+    mesh = square_web(
+        side,
+        n,
+        material="dyneema",
+        thread_diameter=float(np.sqrt(4.0 * thickness * spacing / np.pi)),
+    )
+    eq = centrifugal_equilibrium(
+        mesh, OMEGA, node_masses={**{c: corner for c in mesh.corners}, mesh.hub: hub}
+    )
+    x = eq.positions[:, :2]
+    right = mesh.positions[:, 0] > 1e-9 * side  # the free body: the half x > 0
+    i, j = mesh.threads[:, 0], mesh.threads[:, 1]
+    cut = np.flatnonzero(right[i] != right[j])
+    inner = np.where(right[j[cut]], i[cut], j[cut])  # the cut threads' ends at x = 0
+    outer = np.where(right[j[cut]], j[cut], i[cut])
+    e = x[inner] - x[outer]
+    e /= np.linalg.norm(e, axis=1)[:, None]
+    pull = -float(eq.tensions[cut] @ e[:, 0])  # the threads pull the half inward
+    load = OMEGA**2 * float(eq.masses[right] @ x[right, 0])
+    centre = _thread_between(mesh, mesh.hub, _node_at(mesh, spacing, 0.0))
+    c1 = mesh.corners[1]  # (L/2, -L/2)
+    corner_k = _thread_between(mesh, c1, _node_at(mesh, side / 2 - spacing, -side / 2))
+    mid_edge = _thread_between(
+        mesh, _node_at(mesh, 0.0, -side / 2), _node_at(mesh, spacing, -side / 2)
+    )
+    row = {
+        "n": n,
+        "pull": pull,
+        "load": load,
+        "balance": abs(pull / load - 1.0),
+        "balance_tol": int(right.sum()) * eq.residual / load + 1e-12,
+        "width": float(eq.tensions[centre]) / spacing,
+        "corner": float(eq.tensions[corner_k]),
+        "corner_stress": float(eq.tensions[corner_k] / mesh.thread_area[corner_k]),
+        "mid_edge": float(eq.tensions[mid_edge]),
+        "strain": float(eq.strain.max()),
+    }
+    return row, mesh
+
+
+def _midline_balance_cases(
+    rows: list[dict], fit: dict, divisions: tuple[int, ...], texts: tuple[str, str, str], plot: Any
+) -> list[CaseResult]:
+    """The half net's free-body balance and the observed order of the midline resultant."""
+    common, seq, stress = texts
+    d, ratios, order, converging = fit["d"], fit["ratios"], fit["order"], fit["converging"]
+    n_f, eps_edge, stretch = fit["n_f"], fit["eps_edge"], fit["stretch"]
     return [
         CaseResult(
             name="spin_tension_midline_free_body",
@@ -618,6 +653,16 @@ def _midline_convergence(ctx: Context) -> list[CaseResult]:
             + f" (its stress [MPa] {stress} does not converge: the corner load stays on the "
             "edge threads, whose area shrinks as 1/n)",
         ),
+    ]
+
+
+def _midline_limit_cases(rows: list[dict], fit: dict, common: str) -> list[CaseResult]:
+    """The Richardson estimates of the midline resultant and of the tension per width at
+    the hub against the continuum net."""
+    pull_inf, width_inf, pulls = fit["pull_inf"], fit["width_inf"], fit["pulls"]
+    rich, rich_width, n_f = fit["rich"], fit["rich_width"], fit["n_f"]
+    eps_edge, stretch = fit["eps_edge"], fit["stretch"]
+    return [
         CaseResult(
             name="spin_tension_mesh_richardson",
             quantity=f"Richardson estimate 2 R_{n_f} - R_{n_f // 2} of the midline resultant "

@@ -2,13 +2,13 @@
 
 Cases live in the repository's ``validation/`` folder, one module per topic, each with a
 function ``run(ctx: Context) -> list[CaseResult]``. The folder is found next to the
-installed package (an editable install from a checkout) or given with ``--cases``.
+installed package (an editable install from a checkout) or given with ``--cases``, and
+loaded as a package (:mod:`webmbs.validate.loading`).
 """
 
 from __future__ import annotations
 
 import fnmatch
-import importlib.util
 import json
 import time
 import traceback
@@ -19,11 +19,7 @@ from pathlib import Path
 from webmbs.errors import InputError
 from webmbs.results.series import atomic_write
 from webmbs.validate.case import CaseResult, Context
-
-
-def default_cases_dir() -> Path:
-    """The ``validation/`` folder of the checkout this package is installed from."""
-    return Path(__file__).resolve().parents[2] / "validation"
+from webmbs.validate.loading import default_cases_dir, load_case_module
 
 
 def discover(cases_dir: Path) -> list[Path]:
@@ -37,16 +33,11 @@ def discover(cases_dir: Path) -> list[Path]:
     return sorted(p for p in cases_dir.glob("*.py") if not p.name.startswith("_"))
 
 
-def _load(path: Path):
-    spec = importlib.util.spec_from_file_location(f"webmbs_validation_{path.stem}", path)
-    module = importlib.util.module_from_spec(spec)
-    assert spec.loader is not None  # spec_from_file_location on a .py file always has one
-    spec.loader.exec_module(module)
-    return module
-
-
 @dataclass(frozen=True)
 class ModuleOutcome:
+    """What one case module gave: its checks, its wall time [s], and its traceback if it
+    failed."""
+
     module: str
     results: tuple[CaseResult, ...]
     seconds: float
@@ -72,7 +63,9 @@ def run_cases(
             continue
         t0 = time.perf_counter()
         try:
-            results = tuple(_load(path).run(Context(out_dir=out_dir, quick=quick)))
+            results = tuple(
+                load_case_module(path.stem, path.parent).run(Context(out_dir=out_dir, quick=quick))
+            )
             error = ""
         except Exception:  # a broken case is reported as a failure, the others still run
             results, error = (), traceback.format_exc()
@@ -91,6 +84,7 @@ def run_cases(
 
 
 def all_results(outcomes: Sequence[ModuleOutcome]) -> list[CaseResult]:
+    """Every check of every module, in order."""
     return [r for o in outcomes for r in o.results]
 
 
