@@ -5,7 +5,8 @@ python tools/floor_step_cost.py   (about 15 s; numba compiles on first use)
 """
 
 import webmbs as wm
-from webmbs import bench, engine
+from webmbs import engine
+from webmbs.bench.models import stiff_tether, web_400
 from webmbs.bench.numba_floor import FloorModel, floor_cost_per_step
 
 N_STEPS = 2000
@@ -19,7 +20,7 @@ def rk44_settings(name: str, model) -> wm.SolverSettings:
     return wm.SolverSettings(method="RK44", step=0.5 / omega, output_interval=1000 * 0.5 / omega)
 
 
-for name, model in (("stiff_tether", bench.stiff_tether()), ("web_400", bench.web_400())):
+for name, model in (("stiff_tether", stiff_tether()), ("web_400", web_400())):
     settings = rk44_settings(name, model)
     sim = wm.Simulation(model, frame="orbital", solver=settings)
     built = engine.build(sim.network, sim.frame, thread_law="symbolic")

@@ -22,7 +22,8 @@ from pathlib import Path
 import numpy as np
 
 import webmbs as wm
-from webmbs import bench, engine
+from webmbs import engine
+from webmbs.bench.models import _web
 from webmbs.results.series import atomic_write
 
 
@@ -60,7 +61,7 @@ def main() -> None:
     args = parser.parse_args()
     if (args.spins is None) == (args.orbits is None):
         parser.error("give one of --spins and --orbits")
-    model = bench._web(args.divisions, args.robots)
+    model = _web(args.divisions, args.robots)
     solver = model.solver(
         "orbital",
         args.steps_per_spin,
