@@ -36,6 +36,14 @@ def test_a_grid_too_big_names_points_and_a_count_that_fits():
     assert len(grid([X, Y, Parameter("z", "", 0.0, 1.0)], min(largest, 4))) > 0
 
 
+def test_a_grid_beyond_a_floats_range_is_refused_in_one_short_line():
+    """10^400 points per range: the memory estimate overflows a float; the refusal still names
+    'points' and keeps the count short (found by tests/test_properties.py's hypothesis run)."""
+    with pytest.raises(InputError, match=r"'points' must be <= \d+ levels per range") as info:
+        grid([X, Y], 10**400)
+    assert len(str(info.value)) < 300
+
+
 SPEC = """
 case = "webmbs.studies.cases:release_case"
 out = "{out}"

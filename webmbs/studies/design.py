@@ -285,13 +285,24 @@ VALUE_BYTES = 100.0
 
 
 def design_bytes(cases: int, parameters: int) -> float:
-    """Memory to build and tabulate a design [bytes] (see :data:`CASE_BYTES`)."""
-    return 2.0 * cases * (CASE_BYTES + VALUE_BYTES * parameters)
+    """Memory to build and tabulate a design [bytes] (see :data:`CASE_BYTES`); ``inf`` for a
+    case count beyond a float's range (a grid of 10^400 points fits no memory)."""
+    try:
+        return 2.0 * cases * (CASE_BYTES + VALUE_BYTES * parameters)
+    except OverflowError:
+        return math.inf
 
 
 def _fits(name: str, cases: int, parameters: int) -> None:
     """Refuse ``cases`` random cases that would not fit in memory, naming ``name``."""
     v.fits_in_memory(name, cases, lambda k: design_bytes(k, parameters), "a design that big")
+
+
+def _count(n: int) -> str:
+    """A case count for a message: exact up to 10^15, then in three digits."""
+    if n < 10**15:
+        return str(n)
+    return f"{float(n):.3g}" if n < 10**308 else "more than 1e308"
 
 
 def _grid_fits(params: tuple[Parameter, ...], per: Mapping[str, int]) -> None:
@@ -308,8 +319,9 @@ def _grid_fits(params: tuple[Parameter, ...], per: Mapping[str, int]) -> None:
     if design_bytes(cases, len(params)) <= budget:
         return
     what = (
-        f"a grid of {cases} cases needs about {v.gigabytes(design_bytes(cases, len(params)))} "
-        f"of memory, more than {v.MEMORY_SHARE:.0%} of the "
+        f"a grid of {_count(cases)} cases needs about "
+        f"{v.gigabytes(design_bytes(cases, len(params)))} of memory, "
+        f"more than {v.MEMORY_SHARE:.0%} of the "
         f"{v.gigabytes(budget / v.MEMORY_SHARE)} available"
     )
     if not ranges or need(1) > budget:
