@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import webmbs as wm
-from webmbs.results.series import Results, atomic_write
+from webmbs.results.files import atomic_write
+from webmbs.results.series import Results
 
 
 def _results() -> Results:

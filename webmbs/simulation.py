@@ -41,6 +41,7 @@ from webmbs.orbits.frames import (
     lvlh_basis,
 )
 from webmbs.orbits.orbit import Orbit
+from webmbs.results.files import jsonable, software_versions
 from webmbs.results.outputs import (
     SegmentLaw,
     anchor_states,
@@ -49,7 +50,7 @@ from webmbs.results.outputs import (
     describe_network,
     segment_state,
 )
-from webmbs.results.series import Results, jsonable, software_versions
+from webmbs.results.series import Results
 from webmbs.solver import NEAR_CIRCULAR, SolverSettings, default_solver
 
 

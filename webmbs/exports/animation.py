@@ -18,7 +18,8 @@ from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.exports.snapshot import Scene, draw_frame, move_frame
 from webmbs.exports.topology import Topology, frame_indices
-from webmbs.results.series import Results, atomic_path, make_folder
+from webmbs.results.files import atomic_path, make_folder
+from webmbs.results.series import Results
 from webmbs.viz.plotting import plt
 
 

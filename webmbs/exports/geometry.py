@@ -38,7 +38,8 @@ from trimesh.path.entities import Line
 from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.exports.topology import Topology, frame_indices, frame_points
-from webmbs.results.series import Results, atomic_write, make_folder
+from webmbs.results.files import atomic_write, make_folder
+from webmbs.results.series import Results
 
 ICOSPHERE_VERTICES = 42  # trimesh.creation.icosphere(subdivisions=1)
 BOX_VERTICES = 8

@@ -26,7 +26,8 @@ import meshio
 import numpy as np
 
 from webmbs.exports.topology import FramePoints, Topology, frame_indices, frame_points
-from webmbs.results.series import Results, atomic_path, atomic_write, make_folder
+from webmbs.results.files import atomic_path, atomic_write, make_folder
+from webmbs.results.series import Results
 
 
 def frame_mesh(results: Results, topology: Topology, points: FramePoints, k: int) -> meshio.Mesh:

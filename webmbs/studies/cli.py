@@ -69,7 +69,7 @@ def run_spec(
     (``"local"``: a local cluster) and ``workers`` override the spec's. Returns the table
     and the written paths by kind."""
     _one_cluster(scheduler, workers)
-    from webmbs.results.series import make_folder
+    from webmbs.results.files import make_folder
 
     folder = make_folder(Path(out) if out is not None else spec.out, "the study folder")
     address = spec.scheduler if scheduler is None else scheduler

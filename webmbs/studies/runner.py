@@ -45,7 +45,7 @@ from typing import Any
 
 from webmbs import validators as v
 from webmbs.errors import InputError
-from webmbs.results.series import make_folder
+from webmbs.results.files import make_folder
 from webmbs.studies.checks import accepts_seed, check_arguments
 from webmbs.studies.design import Case, Design
 from webmbs.studies.metrics import Metric, check_metrics

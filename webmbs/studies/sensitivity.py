@@ -24,7 +24,7 @@ import numpy as np
 
 from webmbs import validators as v
 from webmbs.errors import InputError
-from webmbs.results.series import atomic_write
+from webmbs.results.files import atomic_write
 from webmbs.studies.table import StudyTable
 
 

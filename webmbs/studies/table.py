@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from webmbs.errors import InputError
-from webmbs.results.series import atomic_write
+from webmbs.results.files import atomic_write
 from webmbs.studies.design import Design
 from webmbs.studies.metrics import Metric, MetricValue
 

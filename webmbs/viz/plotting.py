@@ -11,7 +11,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from webmbs.results.series import Series, atomic_write
+from webmbs.results.files import atomic_write
+from webmbs.results.series import Series
 
 
 def save_figure(fig: Any, path: str | Path) -> Path:

@@ -52,7 +52,7 @@ import numpy as np
 from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.model.network import BREAK_PREFIX
-from webmbs.results.series import atomic_write
+from webmbs.results.files import atomic_write
 from webmbs.simulation import Simulation
 from webmbs.solver import SolverSettings
 from webmbs.web.equilibrium import EquilibriumError
