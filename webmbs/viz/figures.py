@@ -23,11 +23,11 @@ The tether set, as in the thesis's five-case figures (McKenzie 2010, ch. 4):
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from webmbs.errors import InputError
+from webmbs.exports.marks import web_record
 from webmbs.results.series import Results
 from webmbs.units import deg, km
 from webmbs.viz.plotting import plt, save_figure
@@ -147,18 +147,6 @@ def _tension_figure(results: Results, t: np.ndarray, title: str, path: Path) -> 
     return save_figure(fig, path)
 
 
-def _web_record(parameters: Any) -> dict[str, Any] | None:
-    """The web model's record (the dict with a ``mesh``) in a parameter dump, or None."""
-    if isinstance(parameters, dict):
-        if isinstance(parameters.get("mesh"), dict):
-            return parameters
-        for value in parameters.values():
-            found = _web_record(value)
-            if found is not None:
-                return found
-    return None
-
-
 def model_family(results: Results) -> str:
     """Which figure set fits the run.
 
@@ -177,7 +165,7 @@ def model_family(results: Results) -> str:
     """
     meta = results.metadata
     name = str(meta.get("model", ""))
-    if name == "WebSystem" or _web_record(meta.get("parameters")) is not None:
+    if name == "WebSystem" or web_record(meta.get("parameters")) is not None:
         return "web"
     if name == "MMET" or ("body_spin_rate" in results and "psi" in results):
         return "mmet"
@@ -253,7 +241,7 @@ def web_metrics(results: Results) -> Results:
     from webmbs.web.stability import web_stability
 
     meta = results.metadata
-    record = _web_record(meta.get("parameters"))
+    record = web_record(meta.get("parameters"))
     topo = meta.get("topology")
     if record is None or not isinstance(topo, dict):
         raise InputError(
