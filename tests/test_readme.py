@@ -67,7 +67,8 @@ def test_readme_tables_match_the_data():
     text = readme()
     assert tables.render(text) == text, "run: python tools/readme_tables.py"
     for marker in ("validation headline", "bench headline"):
-        assert f"<!-- {marker} -->\n|" in text
+        block = text.split(f"<!-- {marker} -->")[1].split(f"<!-- /{marker} -->")[0]
+        assert "\n| `" in block, f"no table rows under <!-- {marker} -->"
 
 
 def test_readme_names_every_folder():

@@ -146,6 +146,21 @@ def bench_row(r: dict) -> str:
     )
 
 
+BUSY_LOAD = 1.0  # a 1-minute load average above this on the 2-core machine: another job ran
+
+
+def load_note(rows: list[dict]) -> str:
+    """A warning line when the rows that record the machine's load found it busy, else ""."""
+    loads = [r["cpu_load_1min"] for r in rows if r.get("cpu_load_1min") is not None]
+    if not loads or max(loads) <= BUSY_LOAD:
+        return ""
+    return (
+        f"**Measured on a busy machine**: load average {min(loads):.1f}-{max(loads):.1f} "
+        "before the rows that record it (`cpu_load_1min`), so the wall times are longer than "
+        "on an idle machine and the speed-ups on the second core mean little.\n\n"
+    )
+
+
 def bench_table(rows: list[dict]) -> str:
     """Every benchmark case: wall time, steps, real-time factor and the comparisons."""
     lines = [
@@ -154,7 +169,7 @@ def bench_table(rows: list[dict]) -> str:
         "2 cores |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    return "\n".join(lines + [bench_row(r) for r in rows])
+    return load_note(rows) + "\n".join(lines + [bench_row(r) for r in rows])
 
 
 def bench_headline(rows: list[dict]) -> str:
@@ -170,7 +185,7 @@ def bench_headline(rows: list[dict]) -> str:
             f"{r['step_s']:.3g} s | {r['wall_s']:.3f} | {per_period(r)} | "
             f"{r['real_time_factor']:.3g} | {cores_cell(r)} |"
         )
-    return "\n".join(lines)
+    return load_note(rows) + "\n".join(lines)
 
 
 def pick(rows: list[dict], names: tuple[str, ...]) -> list[dict]:
