@@ -189,17 +189,15 @@ def test_sensitivity_bad_inputs() -> None:
 def test_uncertain_inputs_are_records_of_their_own_name() -> None:
     """The release error analysis has its own names, distinct from the parameter studies'
     (webmbs.studies.Parameter spans a range; webmbs.studies.monte_carlo draws study cases);
-    the old names stay importable as aliases of the new ones until their callers switch."""
+    the old names are gone, so that each name has one meaning."""
     import webmbs.studies
     import webmbs.throw
     from webmbs.throw import error_analysis, montecarlo
 
     assert webmbs.throw.UncertainInput is not webmbs.studies.Parameter
     assert webmbs.throw.gaussian_dispersion is not webmbs.studies.monte_carlo
-    assert error_analysis.Parameter is webmbs.throw.UncertainInput
-    assert montecarlo.monte_carlo is webmbs.throw.gaussian_dispersion
-    assert montecarlo.MonteCarloResult is webmbs.throw.DispersionResult
     for old in ("Parameter", "monte_carlo", "MonteCarloResult"):
-        assert old not in webmbs.throw.__all__
+        assert not hasattr(webmbs.throw, old)
+        assert not hasattr(error_analysis, old) and not hasattr(montecarlo, old)
     with pytest.raises(InputError, match="must hold UncertainInput records"):
         sensitivities(top_release, [webmbs.studies.Parameter("spin", "rad/s", 0.0, 1.0)])

@@ -16,18 +16,12 @@ from webmbs.throw.error_analysis import (
     UncertainInput,
     sensitivities,
 )
-
-# Deprecated old names (webmbs.studies has a different Parameter and monte_carlo); importable
-# until models/release_error_analysis.py has switched, not part of __all__.
-from webmbs.throw.error_analysis import Parameter as Parameter
 from webmbs.throw.montecarlo import (
     ColumnSummary,
     DispersionResult,
     SampleColumn,
     gaussian_dispersion,
 )
-from webmbs.throw.montecarlo import MonteCarloResult as MonteCarloResult
-from webmbs.throw.montecarlo import monte_carlo as monte_carlo
 from webmbs.throw.release import (
     QUANTITY_UNITS,
     HangingRelease,

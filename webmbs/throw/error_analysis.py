@@ -98,11 +98,6 @@ class UncertainInput:
         return DEFAULT_RELATIVE_STEP * scale
 
 
-#: Deprecated alias of :class:`UncertainInput` (the old name, which
-#: :class:`webmbs.studies.Parameter` also has); kept until its callers have switched.
-Parameter = UncertainInput
-
-
 def check_uncertain_inputs(
     parameters: Sequence[UncertainInput] | UncertainInput,
 ) -> tuple[UncertainInput, ...]:

@@ -278,9 +278,4 @@ def gaussian_dispersion(
     return DispersionResult(columns=columns, parameters=params, outputs=outs, n=n, seed=seed)
 
 
-#: Deprecated aliases (the old names; :func:`webmbs.studies.monte_carlo` is another function),
-#: kept until their callers have switched.
-monte_carlo = gaussian_dispersion
-MonteCarloResult = DispersionResult
-
 __all__ = ["ColumnSummary", "DispersionResult", "SampleColumn", "gaussian_dispersion"]
