@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from webmbs.catalogue.table import shown_fields
 from webmbs.errors import InputError
 
 FORMAT_VERSION = 2
@@ -332,9 +333,9 @@ def jsonable(obj: Any) -> Any:
     """
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         out: dict[str, Any] = {"type": type(obj).__name__}
-        for f in dataclasses.fields(obj):
-            if f.repr:
-                out[f.name] = jsonable(getattr(obj, f.name))
+        # as in the record's repr: a hidden field only when it is off its default
+        for f in shown_fields(obj):
+            out[f.name] = jsonable(getattr(obj, f.name))
         return out
     if isinstance(obj, Mapping):
         return {str(k): jsonable(val) for k, val in obj.items()}
