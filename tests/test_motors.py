@@ -240,9 +240,9 @@ def test_table_holds_a_reaction_wheel_and_a_large_torque_motor() -> None:
     """The required classes are present, with their quoted figures."""
     wheel = motor("hr16")
     assert wheel.stall_torque == 0.2 and wheel.no_load_speed == pytest.approx(6000 * RPM)
-    assert "APPROXIMATE" in wheel.source
+    assert wheel.confidence == "unverified"
     big = motor("torque motor")
-    assert big.stall_torque >= 100.0 and "ILLUSTRATIVE" in big.source
+    assert big.stall_torque >= 100.0 and big.confidence == "illustrative"
     re40 = motor("re40")
     assert re40.no_load_speed == pytest.approx(7580 * 2 * math.pi / 60)
 
@@ -264,3 +264,20 @@ def test_unknown_names_list_the_motors_and_the_closest_match() -> None:
         motor("xyzzy")
     with pytest.raises(InputError, match="'name' must be a motor name string"):
         motor(3)  # type: ignore[arg-type]
+
+
+def test_motor_confidence_is_a_field_not_prose() -> None:
+    """The motors recalled from datasheets are 'unverified' and the placeholder torque motor
+    'illustrative', as validated fields (no APPROXIMATE/ILLUSTRATIVE marker in the prose); the
+    repr shows a confidence that is not 'cited', and a bad one is refused by name."""
+    from webmbs.catalogue.table import CONFIDENCE_LEVELS
+
+    for m in MOTORS.values():
+        assert m.confidence in CONFIDENCE_LEVELS
+        assert "APPROXIMATE" not in m.source and "ILLUSTRATIVE" not in m.source
+        assert ("confidence=" in repr(m)) == (m.confidence != "cited")
+    assert motor("maxon RE 40").confidence == "unverified"
+    assert motor("Honeywell HR16").confidence == "unverified"
+    assert motor("frameless").confidence == "illustrative"
+    with pytest.raises(InputError, match="'confidence'"):
+        dataclasses.replace(motor("maxon RE 40"), confidence="approximate")

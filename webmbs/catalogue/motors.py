@@ -28,7 +28,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, NamedTuple
 
@@ -36,7 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from webmbs import validators as check
-from webmbs.catalogue.table import lookup
+from webmbs.catalogue.table import check_confidence, lookup, record_repr
 from webmbs.errors import InputError
 
 #: One revolution per minute [rad/s].
@@ -70,6 +70,10 @@ class Motor:
         efficiency: Lumped electrical-to-mechanical efficiency of motor and drive [-] in (0, 1]
             (default 1.0): electrical energy = mechanical work / efficiency. A constant, not the
             speed-dependent copper loss of the line itself.
+        confidence: How far the numbers can be trusted: ``"cited"`` (default), ``"unverified"``
+            (recalled from ``source``, not rechecked) or ``"illustrative"``; see
+            :data:`~webmbs.catalogue.table.CONFIDENCE_LEVELS`. The repr shows it when it is not
+            ``"cited"``.
 
     Variants are made with :func:`dataclasses.replace`, which validates again.
     """
@@ -81,6 +85,7 @@ class Motor:
     mass: float
     source: str
     efficiency: float = 1.0
+    confidence: str = field(default="cited", repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
@@ -99,6 +104,7 @@ class Motor:
             )
         if not isinstance(self.source, str) or not self.source.strip():
             raise InputError(f"'source' must be a non-empty string (got {self.source!r})")
+        check_confidence(self.confidence)
         for key, value in (
             ("stall_torque", Ts),
             ("no_load_speed", w0),
@@ -107,6 +113,9 @@ class Motor:
             ("efficiency", efficiency),
         ):
             object.__setattr__(self, key, value)
+
+    def __repr__(self) -> str:
+        return record_repr(self)
 
     # -- derived quantities ----------------------------------------------------------------
 
@@ -281,11 +290,12 @@ _TABLE: tuple[Motor, ...] = (
         rated_power=150.0,
         mass=0.480,
         efficiency=0.91,
+        confidence="unverified",
         source=(
             "maxon motor catalogue, 'RE 40 Ø40 mm, graphite brushes, 150 W', order no. 148867 "
             "(24 V winding): no-load speed 7580 rpm, stall torque 2280 mN m, assigned power "
-            "rating 150 W, maximum efficiency 91 %, mass 480 g. APPROXIMATE: quoted from "
-            "memory of the catalogue, recheck against the current datasheet. A brushed DC "
+            "rating 150 W, maximum efficiency 91 %, mass 480 g, quoted from memory of the "
+            "catalogue (recheck against the current datasheet). A brushed DC "
             "motor, so the linear line is its real characteristic at 24 V; the stall torque "
             "is far above the continuous (thermal) torque of about 0.17 N m, which this "
             "model does not limit. The efficiency given is the peak value."
@@ -297,9 +307,10 @@ _TABLE: tuple[Motor, ...] = (
         no_load_speed=6000.0 * RPM,
         rated_power=30.0,
         mass=10.0,
+        confidence="unverified",
         source=(
             "Honeywell HR16 reaction wheel family (HR16-100: 100 N m s at 6000 rpm). "
-            "APPROXIMATE, from memory of the Honeywell datasheet: maximum reaction torque "
+            "From memory of the Honeywell datasheet: maximum reaction torque "
             "about 0.2 N m, top speed 6000 rpm, mass about 10 kg, peak electrical input about "
             "100-200 W. A reaction-wheel-class motor, not a datasheet line: the wheel's drive "
             "holds about 0.2 N m up to near top speed, which the linear model cannot; the "
@@ -314,8 +325,9 @@ _TABLE: tuple[Motor, ...] = (
         no_load_speed=40.0,
         rated_power=1000.0,
         mass=20.0,
+        confidence="illustrative",
         source=(
-            "ILLUSTRATIVE round figures, not a specific datasheet: typical of the large frames "
+            "Round figures, not a specific datasheet: typical of the large frames "
             "of frameless brushless DC torque motor families used in spacecraft and gimbal "
             "drives (e.g. Kollmorgen KBM / RBE series): tens to about a hundred N m of peak "
             "torque, a few hundred rpm at rated voltage (40 rad/s = 382 rpm), about 1 kW, "
