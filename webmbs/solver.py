@@ -42,8 +42,8 @@ class SolverSettings:
             steps. The run is also checked for divergence at every sample.
         spectral_radius: numerical damping of generalised-alpha at infinite frequency,
             in [0, 1] (1 = no damping).
-        newton_relative_tolerance, newton_absolute_tolerance: Newton tolerances of the
-            implicit solver [-], [N].
+        newton_relative_tolerance: relative Newton tolerance of the implicit solver [-].
+        newton_absolute_tolerance: absolute Newton tolerance of the implicit solver [N].
         threads: Exudyn worker threads (>= 1). More than the cores this process may run
             on (:func:`usable_cores`) is clamped to that number with a
             :class:`~webmbs.errors.WebmbsWarning`: extra threads only contend for the same
