@@ -176,7 +176,7 @@ def test_pretensioned_web_holds_its_equilibrium(runs, mesh):
     0.033 N) and deviate by up to 7.3e-6 N (0.5 % of 0.014 N): one unit of the tension
     that the rounding of 7e6 m coordinates resolves, E A eps R / L0 = 7.0e-6 N (the
     orbital frame: 1.6e-6 N). That is with ZETA = 0.05: undamped, the rounding kicks of
-    the stiff axial modes add up as a random walk (the README's finding) to 7.2e-5 N, ten
+    the stiff axial modes add up as a random walk (docs/design/history.md) to 7.2e-5 N, ten
     units, in one period."""
     system, res = runs[True]
     eq = system.equilibrium()
