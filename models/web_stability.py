@@ -168,13 +168,16 @@ def run(sweep: Sweep, out: Path) -> None:
     print(f"wrote {', '.join(map(str, paths.values()))}\n")
 
 
+def _sweep_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--sweep", action="append", choices=list(SWEEPS), help="a sweep to run (repeatable)"
+    )
+
+
 if __name__ == "__main__":
-    chooser = argparse.ArgumentParser(add_help=False)
-    chooser.add_argument("--sweep", action="append", choices=list(SWEEPS))
-    chosen, rest = chooser.parse_known_args()
-    args = script_args(__doc__, rest)
+    args = script_args(__doc__, add_arguments=_sweep_argument)
     start = time.perf_counter()
-    for name in chosen.sweep or list(SWEEPS):
+    for name in args.sweep or list(SWEEPS):
         for sweep in SWEEPS[name](args.quick):
             run(sweep, args.out)
     print(f"wall time {time.perf_counter() - start:.1f} s")

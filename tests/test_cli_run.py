@@ -16,7 +16,8 @@ from PIL import Image
 import webmbs as wm
 from webmbs.cli.main import main
 from webmbs.cli.modelscript import ModelScript, parse_value, resolve_parameters
-from webmbs.results.series import Results, read_header
+from webmbs.results.files import read_header
+from webmbs.results.series import Results
 from webmbs.viz.figures import model_family, write_standard_figures
 
 MODELS = Path(__file__).resolve().parents[1] / "models"

@@ -21,18 +21,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import webmbs.results.files as files_module
 import webmbs.results.series as results_module
-from webmbs.cli.main import describe_file, main
+from webmbs.cli.info import describe_file
+from webmbs.cli.main import main
 from webmbs.errors import InputError
-from webmbs.results.series import (
+from webmbs.results.files import (
     STALE_AFTER_S,
-    Results,
     atomic_write,
     clean_stale_temporaries,
     make_folder,
     read_header,
     summarize,
 )
+from webmbs.results.series import Results
 
 ROOT = Path(__file__).resolve().parents[1]
 DUMBBELL = ROOT / "models" / "dumbbell_libration.py"
@@ -677,7 +679,7 @@ def test_a_save_killed_midway_leaves_a_temporary_the_next_save_removes(tmp_path)
     assert left.exists()  # recent: it might be another machine's save in progress
     old = time.time() - STALE_AFTER_S - 1
     os.utime(left, (old, old))
-    results_module._cleaned.clear()
+    files_module._cleaned.clear()
     _tiny_results().save(tmp_path / "r.npz")
     assert [p.name for p in tmp_path.iterdir()] == ["r.npz"]
 

@@ -66,9 +66,9 @@ def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["data.txt"]
 
 
-def test_file_names_live_in_files_and_stay_importable_from_series():
-    """The files' names moved to ``webmbs.results.files`` are the same objects in
-    ``webmbs.results.series`` and behind the lazy ``webmbs.results`` names."""
+def test_file_names_live_in_files_only():
+    """The files' names have one import path, ``webmbs.results.files`` (and the lazy
+    ``webmbs.results`` names for the public ones); ``webmbs.results.series`` holds the series."""
     import webmbs.results
     from webmbs.results import files, series
 
@@ -76,16 +76,13 @@ def test_file_names_live_in_files_and_stay_importable_from_series():
         "FileSummary",
         "STALE_AFTER_S",
         "atomic_path",
-        "atomic_write",
         "clean_stale_temporaries",
         "jsonable",
-        "make_folder",
         "read_header",
-        "software_versions",
         "summarize",
     ]
     for name in moved:
-        assert getattr(series, name) is getattr(files, name), name
+        assert hasattr(files, name) and not hasattr(series, name), name
     for name in ("FileSummary", "read_header", "summarize", "atomic_write", "make_folder"):
         assert getattr(webmbs.results, name) is getattr(files, name), name
 

@@ -1,4 +1,4 @@
-"""Tension-only threads under generalised-alpha: the active set (webmbs.engine.slack) on a
+"""Tension-only threads under generalised-alpha: the active set (webmbs.engine.tension_law) on a
 snapping thread, against the symbolic law under RK44. The validation cases
 (``validation/slack_threads.py``, run in quick mode by ``test_validation_cases``) check the
 rebound against the elastic solution and the slack web's implicit solver against RK44."""

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import webmbs as wm
-from webmbs.cli.main import describe_file
+from webmbs.cli.info import describe_file
 from webmbs.units import deg, km
 
 ORBIT = wm.Orbit.circular(altitude=400 * km)

@@ -135,7 +135,7 @@ def _boom_spin_up(boom_length):
 def test_booms_spin_a_web_up_from_rest_and_a_rim_does_not():
     """From rest the motor spins the net up through booms: it stays at its size and turns
     at impulse / inertia; tied to the 0.5 m rim instead, the same net is pulled onto the hub
-    (README: the tension that turns a corner pulls it inward R / r times harder)."""
+    (docs/guide/webs.md: the tension that turns a corner pulls it inward R / r times harder)."""
     sim, res = _boom_spin_up(6.5)
     net = sim.network
     rel = res["position"].values - res["com_position"].values[:, None, :]

@@ -1,4 +1,5 @@
-"""Reproduce the measurements behind the integrator defaults (webmbs/solver.py, README).
+"""Reproduce the measurements behind the integrator defaults (webmbs/solver.py,
+docs/guide/tethers.md).
 
     python tools/integrator_study.py        # about 6 minutes (the implicit ECI runs are slow)
 

@@ -24,7 +24,7 @@ import numpy as np
 import webmbs as wm
 from webmbs import engine
 from webmbs.bench.models import _web
-from webmbs.results.series import atomic_write
+from webmbs.results.files import atomic_write
 
 
 def per_spin(traj: engine.Trajectory, spin_period: float) -> list[dict[str, float]]:

@@ -1,4 +1,4 @@
-"""Tension-only threads under the implicit solver: the active set (webmbs.engine.slack).
+"""Tension-only threads under the implicit solver: the active set (webmbs.engine.tension_law).
 
 Sources:
 

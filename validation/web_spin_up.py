@@ -13,9 +13,10 @@ Sources:
   turns as one body: its rate is the impulse the motor gave, I_s |w_s| (read off the
   stator), over the inertia of hub + net at the rest shape, sum m r^2 + I_hub;
 - the net is deployed: spinning keeps it at its rest size (its threads taut at strains of
-  1e-5), where a net tied to a small hub's rim is pulled onto the hub instead (README,
-  "Space-webs": a thread from radius r gives a corner at R a moment arm of at most r, so
-  the tension that turns it pulls it inward R / r times harder).
+  1e-5), where a net tied to a small hub's rim is pulled onto the hub instead
+  (docs/guide/webs.md, "Spin-up from rest needs booms": a thread from radius r gives a
+  corner at R a moment arm of at most r, so the tension that turns it pulls it inward
+  R / r times harder).
 """
 
 from __future__ import annotations
@@ -138,7 +139,7 @@ def _deployed_case(
         rel_error=abs(smallest - rest_gyration) / rest_gyration,
         tolerance=2e-2,
         source="spinning keeps the net at its rest size, threads taut at strains ~1e-5; "
-        "tied to the rim instead of booms the same net is pulled onto the hub (README)",
+        "tied to the rim instead of booms the same net is pulled onto the hub (docs/guide/webs.md)",
         tolerance_reason="2e-2: the corners (99 % of the net's mass) hang on 0.57 m ties "
         "from the boom tips and swing on them as the net sloshes; a tie 30 deg off "
         "radial brings its corner in by 1 % (measured 7e-5, quick 4.5e-4; the rim-tied "

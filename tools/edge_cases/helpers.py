@@ -116,7 +116,7 @@ def dumbbell(
 
 
 def mmet(drive=None, releases=(), psi_rate=0.005) -> wm.MMET:
-    """The README's MMET, 1 km Kevlar arms of two segments."""
+    """The guide's MMET (docs/guide/mmet.md), 1 km Kevlar arms of two segments."""
     return wm.MMET(
         orbit=orbit(500 * km),
         facility=wm.RigidBody.disc(500.0, radius=3.0),
@@ -161,7 +161,7 @@ def partial_of(exc: Any) -> Any:
 
 # Files -------------------------------------------------------------------------------------
 def base_header() -> dict[str, Any]:
-    from webmbs.results.series import read_header
+    from webmbs.results.files import read_header
 
     return read_header(FIX / "base.npz")
 

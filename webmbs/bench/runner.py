@@ -61,7 +61,7 @@ from webmbs.bench.models import (
     stiff_tether,
     web_400,
 )
-from webmbs.results.series import atomic_write
+from webmbs.results.files import atomic_write
 from webmbs.units import deg
 
 BASELINE = "scipy_analytic"
@@ -269,7 +269,7 @@ CASES = (
         "web_400_nodes_4_robots_1_spin",
         "the same web with 4 robots crawling, one spin with the slack web's default solver: "
         "generalised-alpha (spectral radius 0, 800 steps per spin, co-rotating) with the "
-        "threads' active set (webmbs.engine.slack); the first spin only, so wall_per_orbit_s "
+        "threads' active set (webmbs.engine.tension_law); the first spin only, so wall_per_orbit_s "
         "is a lower bound: while the robots crawl out a spin costs 10-20 times as much "
         "(python tools/web_run_cost.py --divisions 19 --robots 4 --spins 30: 1131 s)",
         lambda: web_400(4),

@@ -16,7 +16,7 @@ import webmbs as wm
 from webmbs import analytic
 from webmbs.exports import write_pvd
 from webmbs.results.analysis import mean_period
-from webmbs.results.series import atomic_write, make_folder
+from webmbs.results.files import atomic_write, make_folder
 from webmbs.units import deg, km
 from webmbs.viz.plotting import compare_plot, plt, save_figure, series_plot
 

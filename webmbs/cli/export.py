@@ -14,7 +14,8 @@ EXPORT_FORMATS = ("pvd", "glb", "ply", "png", "gif")
 def export_command(args: argparse.Namespace) -> int:
     """Write ``args.result`` in ``args.format``; the exit status (0)."""
     from webmbs import exports
-    from webmbs.results.series import Results, make_folder
+    from webmbs.results.files import make_folder
+    from webmbs.results.series import Results
 
     source = Path(args.result)
     fmt = args.format

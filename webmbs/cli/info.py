@@ -43,7 +43,7 @@ def describe_file(path: str | Path, full: bool = False) -> str:
     Raises:
         InputError: If ``path`` is not a readable webmbs results file.
     """
-    from webmbs.results.series import summarize
+    from webmbs.results.files import summarize
 
     summary = summarize(path)
     header = summary.header

@@ -32,7 +32,6 @@ from webmbs.cli.guard import (
     printable,
     sigterm_interrupts,
 )
-from webmbs.cli.info import describe_file
 from webmbs.cli.parser import build_parser
 from webmbs.errors import SimulationError, WebmbsError
 
@@ -67,8 +66,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 2
 
 
-# describe_file and printable stay importable from here (tests, webmbs.studies.cli)
-__all__ = ["INTERRUPTED", "build_parser", "describe_file", "main", "printable"]
+__all__ = ["main"]
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -32,7 +32,7 @@ def run_command(args: argparse.Namespace) -> int:
         The exit status: 0 for a complete run, 1 for one that stopped early, 130 if
         interrupted.
     """
-    from webmbs.results.series import make_folder
+    from webmbs.results.files import make_folder
 
     script = ModelScript.load(args.model)
     overrides = args.param or ()

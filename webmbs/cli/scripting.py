@@ -3,16 +3,32 @@
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from webmbs.errors import InputError
-from webmbs.results.series import make_folder
+from webmbs.results.files import make_folder
 
 
-def script_args(description: str, argv: Sequence[str] | None = None) -> argparse.Namespace:
-    """Parse ``--quick`` (a short run, used by the test suite) and ``--out DIR``."""
+def script_args(
+    description: str,
+    argv: Sequence[str] | None = None,
+    add_arguments: Callable[[argparse.ArgumentParser], None] | None = None,
+) -> argparse.Namespace:
+    """Parse ``--quick`` (a short run, used by the test suite) and ``--out DIR``.
+
+    Args:
+        description: the script's help text (its docstring).
+        argv: the arguments (default ``sys.argv[1:]``).
+        add_arguments: adds the script's own arguments to the parser, so that ``--help``
+            lists them and a bad one is refused in the same one line.
+
+    Returns:
+        The parsed arguments; ``out`` is an existing, writable folder.
+    """
     parser = argparse.ArgumentParser(description=description)
+    if add_arguments is not None:
+        add_arguments(parser)
     parser.add_argument("--quick", action="store_true", help="short run (used by the tests)")
     parser.add_argument(
         "--out",

@@ -37,17 +37,6 @@ from webmbs.results.files import (
     software_versions,
 )
 
-# moved to webmbs.results.files; importable from here too until the callers import them there
-from webmbs.results.files import READABLE_VERSIONS as READABLE_VERSIONS
-from webmbs.results.files import STALE_AFTER_S as STALE_AFTER_S
-from webmbs.results.files import FileSummary as FileSummary
-from webmbs.results.files import _cleaned as _cleaned
-from webmbs.results.files import atomic_path as atomic_path
-from webmbs.results.files import clean_stale_temporaries as clean_stale_temporaries
-from webmbs.results.files import jsonable as jsonable
-from webmbs.results.files import read_header as read_header
-from webmbs.results.files import summarize as summarize
-
 if TYPE_CHECKING:
     import xarray
 

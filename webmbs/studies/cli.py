@@ -97,7 +97,7 @@ def run_spec(
 
 def run(args: argparse.Namespace) -> int:
     """Run the ``study`` command; returns the exit status (module notes)."""
-    from webmbs.cli.main import printable
+    from webmbs.cli.guard import printable
 
     try:
         from webmbs.studies.spec import load_spec

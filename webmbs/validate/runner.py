@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from webmbs.errors import InputError
-from webmbs.results.series import atomic_write
+from webmbs.results.files import atomic_write
 from webmbs.validate.case import CaseResult, Context
 from webmbs.validate.loading import default_cases_dir, load_case_module
 
