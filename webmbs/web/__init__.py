@@ -40,7 +40,6 @@ from webmbs.web.reference import (
     reference_web,
     square_web_system,
 )
-from webmbs.web.solvers import web_solver
 from webmbs.web.stability import WebStability, web_stability
 from webmbs.web.study import StabilityCase, StabilitySweep, explicit_solver, stability_sweep
 from webmbs.web.system import WebSystem
@@ -84,6 +83,5 @@ __all__ = [
     "triangular_web",
     "web_from_graph",
     "web_plane_basis",
-    "web_solver",
     "web_stability",
 ]

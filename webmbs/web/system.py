@@ -224,7 +224,7 @@ class WebSystem:
         spin_rate: float | None = None,
         co_rotating: bool | None = None,
     ) -> SolverSettings:
-        """Integrator settings that suit this spinning web (:func:`~webmbs.web.web_solver`).
+        """Integrator settings that suit this spinning web (:func:`webmbs.web.solvers.web_solver`).
 
         In the orbital or Hill frame, generalised-alpha with the threads' active set; in the
         inertial frame or with ``explicit``, RK44 (an implicit scheme would leak the error of
