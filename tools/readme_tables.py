@@ -146,7 +146,10 @@ def bench_row(r: dict) -> str:
     )
 
 
-BUSY_LOAD = 1.0  # a 1-minute load average above this on the 2-core machine: another job ran
+# A 1-minute load average above this on the 2-core machine means another job ran: the bench's
+# own single-core cases hold it near 1 (measured 0.9-1.3 on an idle machine, where the study's
+# two workers still gave x1.82), and a second job adds about 1 more.
+BUSY_LOAD = 1.5
 
 
 def load_note(rows: list[dict]) -> str:
