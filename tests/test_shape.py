@@ -155,3 +155,20 @@ def test_docstrings_use_one_style():
             if header and rule and set(rule) == {"-"} and len(rule) == len(header):
                 offenders.append(f"{path.relative_to(ROOT)}:{i} {header}")
     assert offenders == []
+
+
+def test_import_webmbs_stays_light():
+    """``import webmbs`` (and the eager packages) loads no plotting, mesh, labelled-array or
+    Dask library: those load with the feature that needs them (viz, exports, to_xarray,
+    studies)."""
+    import subprocess
+    import sys
+
+    heavy = ("matplotlib", "trimesh", "meshio", "xarray", "dask")
+    code = (
+        "import sys, webmbs, webmbs.orbits, webmbs.catalogue, webmbs.throw, webmbs.results, "
+        "webmbs.model, webmbs.web; "
+        f"print([m for m in {heavy!r} if m in sys.modules])"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
