@@ -1,25 +1,11 @@
 """The ``webmbs`` command line, the demo, and the model-script convention
-(``--quick``/``--out`` flags, ``PARAMETERS`` tables, loading user scripts)."""
+(``--quick``/``--out`` flags, ``PARAMETERS`` tables, loading user scripts).
 
-from __future__ import annotations
+The command itself is :func:`webmbs.cli.main.main` (the ``webmbs`` console script); it is
+not re-exported here, where the name ``main`` would shadow the submodule."""
 
-import importlib
-from typing import Any
+from webmbs.cli.loading import load_script, resolve_callable
+from webmbs.cli.modelscript import ModelScript, resolve_parameters
+from webmbs.cli.scripting import script_args
 
-# name -> submodule, imported on first use (so that ``import webmbs`` stays light)
-_WHERE = {
-    "main": "main",
-    "script_args": "scripting",
-    "resolve_parameters": "modelscript",
-    "ModelScript": "modelscript",
-    "load_script": "loading",
-    "resolve_callable": "loading",
-}
-
-__all__ = sorted(_WHERE)
-
-
-def __getattr__(name: str) -> Any:
-    if name in _WHERE:
-        return getattr(importlib.import_module(f"{__name__}.{_WHERE[name]}"), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__all__ = ["ModelScript", "load_script", "resolve_callable", "resolve_parameters", "script_args"]
