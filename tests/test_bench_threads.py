@@ -119,3 +119,38 @@ def test_startup_steps_time_only_the_last_steps():
 def test_startup_steps_must_be_whole_windows():
     with pytest.raises(ValueError, match="'startup_steps' must be a multiple of 'steps'"):
         bench.BenchCase("bad", "", lambda: bench._web(3, 0), 0.0, steps=20, startup_steps=30)
+
+
+def test_spin_window_times_the_later_spins_against_the_taut_web():
+    """A windowed robot row times spins 1-2 of a 2-spin run: less than the whole wall, and
+    its ratio against the taut web run in the same row is the quotient of the two; the
+    other rows carry None."""
+    case = bench.BenchCase(
+        "tiny_robot_window",
+        "",
+        lambda: bench._web(3, 1),
+        0.0,
+        spins=2.0,
+        slack=True,
+        repeat=1,
+        timed_after_spins=1.0,
+        taut_build=lambda: bench._web(3, 0),
+    )
+    row = bench.run_case(case, repeat=1)
+    assert row["timed_spins"] == pytest.approx([1.0, 2.0])
+    assert 0.0 < row["wall_per_spin_s"] < row["wall_s"]
+    assert row["taut_wall_per_spin_s"] > 0.0
+    assert row["ratio_vs_taut"] == pytest.approx(
+        row["wall_per_spin_s"] / row["taut_wall_per_spin_s"]
+    )
+    plain = bench.run_case(dataclasses.replace(case, timed_after_spins=0.0), repeat=1)
+    assert all(plain[k] is None for k in bench.WINDOW_KEYS)
+    assert plain["wall_per_spin_s"] == pytest.approx(plain["wall_s"] / 2.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("after", [2.0, 3.0, -1.0])
+def test_spin_window_must_lie_inside_the_run(after):
+    with pytest.raises(ValueError, match="'timed_after_spins' must lie inside"):
+        bench.BenchCase(
+            "bad", "", lambda: bench._web(3, 1), 0.0, spins=2.0, timed_after_spins=after
+        )

@@ -222,6 +222,7 @@ def _study_row(
 ) -> dict[str, Any]:
     """The keys every benchmark row has, for the study of ``many`` [s] on ``case.workers``."""
     from webmbs.bench.runner import AFTER_STARTUP_KEYS, BASELINE, _rss_mb
+    from webmbs.bench.window import WINDOW_KEYS
 
     sim_time, steps, baseline = timing["sim_time_s"], timing["steps"], timing["baseline"]
     net = model.network()
@@ -258,6 +259,7 @@ def _study_row(
         "threads": 1,
         **dict.fromkeys(THREAD_KEYS),
         **dict.fromkeys(AFTER_STARTUP_KEYS),
+        **dict.fromkeys(WINDOW_KEYS),
     }
 
 

@@ -61,6 +61,7 @@ from webmbs.bench.models import (
     stiff_tether,
     web_400,
 )
+from webmbs.bench.window import WINDOW_KEYS, window_keys, window_wall_per_spin
 from webmbs.results.files import atomic_write
 from webmbs.units import deg
 
@@ -91,12 +92,23 @@ class BenchCase:
     # a web run as ``steps``: first this many steps (a multiple of ``steps``), untimed in
     # ``us_per_step_after_startup``: the cost per step once the start-up's switches are over
     startup_steps: int = 0
+    # a web run in ``spins``: time only the spins after this many (webmbs.bench.window)
+    timed_after_spins: float = 0.0
+    # the same web without robots, run with its taut default over the same window
+    taut_build: Callable[[], Any] | None = None
 
     def __post_init__(self) -> None:
         if self.startup_steps and (self.steps is None or self.startup_steps % self.steps):
             raise ValueError(
                 f"bench case {self.name!r}: 'startup_steps' must be a multiple of 'steps' "
                 f"(got {self.startup_steps!r} and {self.steps!r})"
+            )
+        if self.timed_after_spins and not (
+            self.spins is not None and 0 < self.timed_after_spins < self.spins
+        ):
+            raise ValueError(
+                f"bench case {self.name!r}: 'timed_after_spins' must lie inside a run of "
+                f"'spins' (got {self.timed_after_spins!r} and {self.spins!r})"
             )
 
 
@@ -299,6 +311,20 @@ CASES = (
         repeat=1,
         steps_per_spin=200,
     ),
+    BenchCase(
+        "web_400_nodes_4_robots_spins_2_10",
+        "the robot run (slack web's default solver) for 10 spins, timed over spins 2 to 10 "
+        "while the robots crawl out (wall_per_spin_s), against the taut 401-node web's "
+        "default run over the same spins in the same row (ratio_vs_taut; issue 18's goal: "
+        "at most 3)",
+        lambda: web_400(4),
+        0.0,
+        spins=10.0,
+        slack=True,
+        repeat=1,
+        timed_after_spins=1.0,
+        taut_build=web_400,
+    ),
     *(_robot_case(n, explicit=True) for n in (0, 1, 4, 16)),
     *(_robot_case(n, explicit=False) for n in (0, 1, 4, 16)),
     *(_scaling_case(d, explicit) for explicit in (False, True) for d in (9, 31, 99)),
@@ -331,6 +357,9 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
     baseline = min(_scipy_baseline(duration) for _ in range(repeat))
     out = _row(case, sim, traj, build_s, baseline, spin_period, rss_before)
     out.update(after_startup(case, traj, sim.orbit_period, spin_period))
+    out.update(dict.fromkeys(WINDOW_KEYS))
+    if case.timed_after_spins:
+        out.update(spin_window(case, traj, duration, spin_period))
     out.update(floor_comparison(sim))
     out["ratio_vs_floor"] = None  # measured for the cases with an accuracy window
     if case.accuracy_window is not None and out["step_ratio_vs_floor"] is not None:
@@ -372,6 +401,22 @@ def _simulation(case: BenchCase) -> tuple[wm.Simulation, float, float | None]:
     else:
         duration = case.orbits * sim.orbit_period
     return sim, duration, spin_period
+
+
+def spin_window(
+    case: BenchCase, traj: engine.Trajectory, duration: float, spin_period: float
+) -> dict[str, Any]:
+    """The window keys of a ``timed_after_spins`` case (:mod:`webmbs.bench.window`),
+    running its taut baseline over the same ``duration`` [s] if it has one."""
+    first = case.timed_after_spins
+    wall = window_wall_per_spin(traj, spin_period, first)
+    taut = None
+    if case.taut_build is not None:
+        model = case.taut_build()
+        sim = wm.Simulation(model, frame=case.frame, solver=model.solver(case.frame))
+        _, taut_traj = _best_run(case, sim, duration, 1)
+        taut = window_wall_per_spin(taut_traj, spin_period, first)
+    return window_keys(first, float(traj.time[-1]), spin_period, wall, taut)
 
 
 def _best_run(
