@@ -159,6 +159,7 @@ class Simulation:
         orbits: float | None = None,
         raise_on_failure: bool = True,
         progress: Callable[[float, float], None] | None = None,
+        stop_when: Callable[[float, np.ndarray], str | None] | None = None,
     ) -> Results:
         """Integrate for ``duration`` [s] or a number of ``orbits``.
 
@@ -170,6 +171,13 @@ class Simulation:
 
         ``progress(t, duration)`` [s], if given, is called after every stored sample (the
         command line's progress bar).
+
+        ``stop_when(t, positions)``, if given, is called with the time [s] and the node
+        positions [m], shape (n, 3), in the simulation's frame at every check of the state
+        (every sample, and between samples far apart); a sentence it returns ends the run
+        there, with that state stored and ``status`` "stopped at t = ... s: <sentence>"
+        (not complete, never raised: a criterion met, e.g. a stability verdict reached;
+        :class:`webmbs.web.OffsetWatch`).
         """
         if (duration is None) == (orbits is None):
             raise InputError(
@@ -179,11 +187,15 @@ class Simulation:
         if orbits is not None:
             duration = v.positive("orbits", orbits) * self.orbit_period
         duration = v.positive("duration", duration, "s")
+        if stop_when is not None and not callable(stop_when):
+            raise InputError(f"'stop_when' must be a function or None (got {stop_when!r})")
         warnings = self._preflight(duration)
         built = engine.build(
             self.network, self.engine_frame, thread_law=self.solver.engine_thread_law
         )
-        monitor = _with_progress(self._monitor(built, warnings), progress, duration)
+        monitor = self._monitor(built, warnings)
+        user_stop = None if stop_when is None else _UserStop(monitor, stop_when)
+        monitor = _with_progress(user_stop or monitor, progress, duration)
         try:
             traj = engine.integrate(
                 built,
@@ -201,7 +213,8 @@ class Simulation:
             raise SimulationError(f"simulation {results.status}", partial=results) from (
                 traj.failure.__cause__ or traj.failure
             )
-        if not results.complete and raise_on_failure:
+        stopped_by_user = user_stop is not None and user_stop.fired
+        if not results.complete and raise_on_failure and not stopped_by_user:
             error = DivergenceError if results.metadata["diverged"] else SimulationError
             raise error(f"simulation {results.status}", partial=results)
         return results
@@ -436,6 +449,28 @@ class Simulation:
         if not math.isfinite(traj.wall_time):
             metadata["wall_time_s"] = None
         return metadata
+
+
+class _UserStop:
+    """A run's monitor, then ``stop_when(t, positions)``: a sentence ends the run with the
+    state kept (``engine.Stop(keep=True)``) and sets ``fired``; a failing callback raises
+    :class:`~webmbs.engine.callbacks.CallbackError`."""
+
+    def __init__(self, monitor: Monitor, stop_when: Callable[[float, np.ndarray], Any]) -> None:
+        self.monitor, self.stop_when, self.fired = monitor, stop_when, False
+
+    def __call__(self, t: float, q: np.ndarray, *state: Any) -> engine.Stop | None:
+        stop = self.monitor(t, q, *state)
+        if stop is not None:
+            return stop
+        try:
+            reason = self.stop_when(t, q)
+        except Exception as exc:
+            raise CallbackError("the stop_when callback", t, exc) from exc
+        if reason is None:
+            return None
+        self.fired = True
+        return engine.Stop(str(reason), keep=True)
 
 
 def _with_progress(

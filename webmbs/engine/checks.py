@@ -28,10 +28,12 @@ Monitor = Callable[[float, np.ndarray, np.ndarray, dict, dict], "Stop | None"]
 
 @dataclass(frozen=True)
 class Stop:
-    """A monitor's request to end the run."""
+    """A monitor's request to end the run; with ``keep`` the sample that asked is stored
+    (a criterion met, not a failed state)."""
 
     reason: str
     diverged: bool = False
+    keep: bool = False
 
 
 # breaker(same arguments) -> segments that broke at this sample (they stop carrying load)
@@ -91,6 +93,8 @@ class RunState:
                 self.end(f"stopped at t = {sample.time:.6g} s: {exc}", failure=exc)
                 return False
             if stop is not None:
+                if stop.keep:
+                    self.last_good = sample
                 self.end(f"stopped at t = {sample.time:.6g} s: {stop.reason}", stop.diverged)
                 return False
         self.last_good = sample

@@ -29,7 +29,11 @@ from webmbs.studies.metrics import declare_metrics
 
 _WEB_METRICS = {
     "stable": ("", "web_stability verdict: True if stable and the run completed"),
-    "completed": ("", "the run reached its end time and had an equilibrium to start from"),
+    "completed": (
+        "",
+        "the run had an equilibrium to start from and reached its end time (or its verdict, "
+        "with stop_at_verdict)",
+    ),
     "max_com_offset": ("m", "largest in-plane offset of the web's centre of mass from the hub"),
     "max_normal_offset": ("m", "largest offset of the web's centre of mass along its normal"),
     "max_slack_fraction": ("-", "largest fraction of threads slack at once"),
@@ -38,7 +42,10 @@ _WEB_METRICS = {
     "peak_stress": ("Pa", "largest thread stress"),
     "spin_rate_end": ("rad/s", "mean spin rate of the web at the end of the run"),
     "broken_threads": ("-", "threads that broke during the run"),
+    "end_time": ("s", "simulated time reached (the verdict's time if the run stopped there)"),
 }
+
+SOLVERS = ("explicit", "implicit")
 
 
 def _loaded_web(
@@ -49,9 +56,16 @@ def _loaded_web(
     divisions: int,
     hub_mass: float,
     robot_speed: float,
+    return_trip: bool = False,
 ) -> tuple[Any, float]:
-    """The reference web of :func:`web_stability_case` (its arguments checked) with its robot,
-    and the web's spin period [s]."""
+    """The reference web of :func:`web_stability_case` with its robot (the arguments
+    checked here), and the web's spin period [s]."""
+    web_mass = v.positive("web_mass", web_mass, "kg")
+    robot_mass = v.non_negative("robot_mass", robot_mass, "kg")
+    spin_rate = v.positive("spin_rate", spin_rate, "rad/s")
+    satellite_mass = v.non_negative("satellite_mass", satellite_mass, "kg")
+    divisions = v.integer_at_least("divisions", divisions, 2)
+    robot_speed = v.positive("robot_speed", robot_speed, "m/s")
     from webmbs.model.robots import Robot, with_robots
     from webmbs.web.reference import edge_route, reference_mesh, reference_web
 
@@ -69,6 +83,8 @@ def _loaded_web(
     model: Any = web
     if robot_mass > 0.0:
         route = edge_route(mesh, divisions)
+        if return_trip:  # out to the edge and back over the same nodes
+            route = (*route, *route[-2::-1])
         robot = Robot("r0", robot_mass, route, speed=robot_speed, acceleration=robot_speed)
         model = with_robots(web, [robot])
     return model, web.spin_period
@@ -88,7 +104,14 @@ def _web_metrics(case: Any) -> dict[str, float | bool]:
         "peak_stress": row["peak_stress"],
         "spin_rate_end": row["spin_end"],
         "broken_threads": float(case.broken),
+        "end_time": _end_time(case),
     }
+
+
+def _end_time(case: Any) -> float:
+    """The simulated time a case reached [s] (NaN: no run)."""
+    st = case.stability
+    return math.nan if st is None else float(st.time[-1])
 
 
 @declare_metrics(**_WEB_METRICS)
@@ -103,6 +126,10 @@ def web_stability_case(
     hub_mass: float = 10.0,
     robot_speed: float = 0.5,
     frame: str = "orbital",
+    solver: str = "explicit",
+    stop_at_verdict: bool = False,
+    return_trip: bool = False,
+    slack_verdict: bool = True,
 ) -> dict[str, float | bool]:
     """One spinning-web stability run (thesis ch. 6) reduced to scalar metrics.
 
@@ -112,8 +139,9 @@ def web_stability_case(
     ``models/web_stability.py`` does), ``satellite_mass`` on each of its four corners and a
     ``hub_mass`` hub, spinning at ``spin_rate``. One robot of ``robot_mass`` crawls at
     ``robot_speed`` (equal ramps of ``robot_speed`` [m/s^2]) from the hub to the middle of
-    one edge; ``robot_mass = 0`` runs the web without it. ``spins`` spin periods, RK44 at
-    three times the threads' axial step (:func:`webmbs.web.study.explicit_solver`).
+    one edge (and back, with ``return_trip``); ``robot_mass = 0`` runs the web without it.
+    ``spins`` spin periods with ``solver``: RK44 at three times the threads' axial step
+    (:func:`webmbs.web.study.explicit_solver`) by default.
 
     Args:
         web_mass: mass of the threads [kg], > 0.
@@ -126,6 +154,19 @@ def web_stability_case(
         hub_mass: hub mass [kg], >= 0.
         robot_speed: the robot's crawl speed [m/s], > 0.
         frame: ``"orbital"``, ``"hill"`` or ``"inertial"``.
+        solver: ``"explicit"`` (RK44 at three times the threads' axial step, the
+            reference) or ``"implicit"`` (:meth:`webmbs.web.WebSystem.solver` with
+            ``slack=True``: generalised-alpha with the threads' active set, co-rotating in
+            the orbital frame; the full-size maps' solver).
+        stop_at_verdict: end the run once the centre-of-mass offset breaks the verdict's
+            limit (:class:`webmbs.web.OffsetWatch`; the verdict is then "unstable" and the
+            other metrics are those up to that time, ``end_time``).
+        return_trip: the robot crawls to the edge and back over the same threads, turning
+            at once at the edge node (the engine applies the impulse, as at every corner).
+        slack_verdict: judge by the longest slack time too (a thread slack for more than a
+            quarter spin is unstable); False judges by the centre-of-mass offsets only, as
+            the thesis read its verdicts from centre-of-mass plots (``longest_slack`` stays
+            a metric).
 
     Returns:
         The metrics declared in ``web_stability_case.metrics`` (units there); NaN where the
@@ -134,20 +175,50 @@ def web_stability_case(
     Raises:
         InputError: an argument out of its range.
     """
+    v.one_of("solver", solver, SOLVERS)
+    flags = {"stop_at_verdict": stop_at_verdict, "return_trip": return_trip}
+    for name, flag in {**flags, "slack_verdict": slack_verdict}.items():
+        if not isinstance(flag, bool):
+            raise InputError(f"'{name}' must be True or False (got {flag!r})")
+    spins = v.positive("spins", spins)
+    model, period = _loaded_web(
+        web_mass,
+        robot_mass,
+        spin_rate,
+        satellite_mass,
+        divisions,
+        hub_mass,
+        robot_speed,
+        return_trip,
+    )
+    settings = None  # stability_sweep's RK44 reference
+    if solver == "implicit":
+        settings = model.solver(frame, slack=robot_mass > 0.0)
+    return _judged(model, spins * period, frame, settings, stop_at_verdict, slack_verdict)
+
+
+def _judged(
+    model: Any,
+    duration: float,
+    frame: str,
+    settings: Any,
+    stop_at_verdict: bool,
+    slack_verdict: bool,
+) -> dict[str, float | bool]:
+    """The metrics of one ``stability_sweep`` run of ``model`` for ``duration`` [s]."""
     from webmbs.web.study import stability_sweep
 
-    web_mass = v.positive("web_mass", web_mass, "kg")
-    robot_mass = v.non_negative("robot_mass", robot_mass, "kg")
-    spin_rate = v.positive("spin_rate", spin_rate, "rad/s")
-    satellite_mass = v.non_negative("satellite_mass", satellite_mass, "kg")
-    divisions = v.integer_at_least("divisions", divisions, 2)
-    spins = v.positive("spins", spins)
-    robot_speed = v.positive("robot_speed", robot_speed, "m/s")
-    model, period = _loaded_web(
-        web_mass, robot_mass, spin_rate, satellite_mass, divisions, hub_mass, robot_speed
-    )
     sweep = stability_sweep(
-        "case", "", [0.0], lambda _: model, duration=spins * period, frame=frame
+        "case",
+        "",
+        [0.0],
+        lambda _: model,
+        duration=duration,
+        frame=frame,
+        solver=settings,
+        stop_at_verdict=stop_at_verdict,
+        # longer than the run: no thread can break the slack-time limit
+        max_slack_time=None if slack_verdict else duration + 1.0,
     )
     return _web_metrics(sweep.cases[0])
 

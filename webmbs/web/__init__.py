@@ -16,7 +16,8 @@ Model and analysis (pure numpy and scipy; the engine holds Exudyn):
   its rigid hub in :mod:`~webmbs.web.hub`.
 - :mod:`~webmbs.web.reference`: the reference web of the examples, studies and benchmarks
   (:func:`reference_web`, :func:`square_web_system` with :data:`REFERENCE_PARAMETERS`).
-- :mod:`~webmbs.web.stability`: :func:`web_stability`, the metrics and verdict of a run;
+- :mod:`~webmbs.web.stability`: :func:`web_stability`, the metrics and verdict of a run
+  (:class:`OffsetWatch` stops a run once it is decided);
   :mod:`~webmbs.web.study`: :func:`stability_sweep`, a one-parameter study of them.
 - :mod:`~webmbs.web.export`: :func:`to_trimesh` (faces) and :func:`threads_path` (lines),
   loaded on first use so that ``import webmbs.web`` does not load trimesh.
@@ -40,7 +41,7 @@ from webmbs.web.reference import (
     reference_web,
     square_web_system,
 )
-from webmbs.web.stability import WebStability, web_stability
+from webmbs.web.stability import OffsetWatch, WebStability, web_stability
 from webmbs.web.study import StabilityCase, StabilitySweep, explicit_solver, stability_sweep
 from webmbs.web.system import WebSystem
 from webmbs.web.topology import check_topology, graph_route, path_threads
@@ -60,6 +61,7 @@ __all__ = [
     "REFERENCE_PARAMETERS",
     "THREAD_KINDS",
     "EquilibriumError",
+    "OffsetWatch",
     "StabilityCase",
     "StabilitySweep",
     "WebEquilibrium",

@@ -145,6 +145,54 @@ def web_stability(
     )
 
 
+class OffsetWatch:
+    """A ``stop_when`` for :meth:`webmbs.Simulation.run` that ends a web run at the first
+    state whose centre-of-mass offset breaks :func:`web_stability`'s limit.
+
+    The offsets are those of :func:`web_stability` (in the web's best-fit plane and along
+    its normal, relative to the hub node), of the positions the run is checked at; the
+    web's size is taken from the first call (t = 0). Once an offset is past the limit the
+    verdict is "unstable" whatever follows, so a study can stop there: the state that broke
+    the limit is stored, and :func:`web_stability` of the shortened run gives the same
+    verdict (its other metrics are those up to the stop).
+
+    Args:
+        masses: node masses [kg], shape (n,) (the network's ``masses``).
+        hub: index of the hub node (a rigid hub has no node: not supported).
+        offset_fraction: the limit, as a fraction of the web's size.
+
+    Attributes:
+        reason: None while the run is within the limit, then why it was stopped.
+    """
+
+    def __init__(self, masses: np.ndarray, hub: int, offset_fraction: float = 0.1) -> None:
+        self.masses = np.asarray(masses, dtype=float)
+        self.hub = v.integer_at_least("hub", hub, 0)
+        if self.hub >= self.masses.size:
+            raise InputError(f"'hub' must index the {self.masses.size} nodes (got {hub})")
+        self.fraction = v.positive("offset_fraction", offset_fraction)
+        self.web = np.arange(self.masses.size) != self.hub
+        self.size: float | None = None
+        self.reason: str | None = None
+
+    def __call__(self, t: float, positions: np.ndarray) -> str | None:
+        """None while within the limit at ``t`` [s], else the reason (a sentence)."""
+        q = np.asarray(positions, dtype=float)
+        rel = (q - q[self.hub])[None]
+        if self.size is None:
+            self.size = float(np.max(np.linalg.norm(rel[0], axis=1)))
+        shape = _shape(rel, np.zeros_like(rel), self.masses, self.web)
+        limit = self.fraction * self.size
+        worst = max(float(shape.in_plane[0]), abs(float(shape.along[0])))
+        if worst <= limit:
+            return None
+        self.reason = (
+            f"the web's centre-of-mass offset reached {worst:.4g} m, past {self.fraction:g} x "
+            f"its size ({limit:.4g} m): unstable"
+        )
+        return self.reason
+
+
 def _hub_track(results: Results, r: np.ndarray, hub: int | str) -> tuple[np.ndarray, np.ndarray]:
     """The hub's position at every sample [m], (t, 1, 3), and the mask of the web's nodes
     (all but a hub node; all with a rigid hub named ``hub``)."""

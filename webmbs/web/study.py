@@ -56,7 +56,7 @@ from webmbs.results.files import atomic_write
 from webmbs.simulation import Simulation
 from webmbs.solver import SolverSettings
 from webmbs.web.equilibrium import EquilibriumError
-from webmbs.web.stability import WebStability, web_stability
+from webmbs.web.stability import OffsetWatch, WebStability, web_stability
 
 FRAMES = ("orbital", "hill", "inertial")
 _CASE_KEYS = ("web_mass", "verdict", "wall_time", "broken")  # columns known without a run
@@ -315,6 +315,7 @@ def stability_sweep(
     offset_fraction: float = 0.1,
     max_slack_time: float | None = None,
     progress: Callable[[StabilityCase], None] | None = None,
+    stop_at_verdict: bool = False,
 ) -> StabilitySweep:
     """Run ``build(value)`` for every value in Exudyn and judge its stability.
 
@@ -335,6 +336,11 @@ def stability_sweep(
         max_slack_time: longest time a thread may stay slack [s]; None: a quarter of the
             initial spin period.
         progress: called with every case as soon as it is done (e.g. to print it).
+        stop_at_verdict: end a run as soon as its centre-of-mass offset breaks the limit
+            (:class:`~webmbs.web.OffsetWatch`): the verdict is then "unstable"
+            whatever follows, and the run's cost after the web has failed (a flailing,
+            partly slack net) is saved; its metrics are those up to the stop. A web with a
+            rigid hub runs to the end.
     """
     vals = _values(parameter, unit, values)
     if not callable(build):
@@ -355,11 +361,12 @@ def stability_sweep(
         max_slack_time = v.positive("max_slack_time", max_slack_time, "s")
     if progress is not None and not callable(progress):
         raise InputError(f"'progress' must be a function or None (got {progress!r})")
+    if not isinstance(stop_at_verdict, bool):
+        raise InputError(f"'stop_at_verdict' must be True or False (got {stop_at_verdict!r})")
+    judge = _Judge(offset_fraction, max_slack_time, stop_at_verdict)
     cases = []
     for value, label in zip(vals, names, strict=True):
-        case = _run_case(
-            value, label, build, duration, frame, solver, offset_fraction, max_slack_time
-        )
+        case = _run_case(value, label, build, duration, frame, solver, judge)
         cases.append(case)
         if progress is not None:
             progress(case)
@@ -394,6 +401,23 @@ def _labels(labels: Sequence[str] | None, vals: list[float], unit: str) -> list[
     return names
 
 
+@dataclass(frozen=True)
+class _Judge:
+    """How a sweep's runs are judged: :func:`~webmbs.web.stability.web_stability`'s limits,
+    and whether a run stops once its offset has broken them."""
+
+    offset_fraction: float
+    max_slack_time: float | None
+    stop_at_verdict: bool
+
+    def watch(self, model: Any, masses: np.ndarray) -> OffsetWatch | None:
+        """The run's ``stop_when`` (None: run to the end; a rigid hub has no hub node)."""
+        hub = model.mesh.hub
+        if not self.stop_at_verdict or isinstance(hub, str) or getattr(model, "hub", None):
+            return None
+        return OffsetWatch(masses, hub, self.offset_fraction)
+
+
 def _run_case(
     value: float,
     label: str,
@@ -401,8 +425,7 @@ def _run_case(
     duration: float,
     frame: str,
     solver: SolverSettings | Callable[[Any], SolverSettings] | None,
-    offset_fraction: float,
-    max_slack_time: float | None,
+    judge: _Judge,
 ) -> StabilityCase:
     """Build, run and judge one value."""
     start = _time.perf_counter()
@@ -430,7 +453,8 @@ def _run_case(
         sim = Simulation(model, frame=frame, solver=settings)
     except EquilibriumError as exc:
         return case(None, "no equilibrium", str(exc), 0)
-    res = sim.run(duration=duration, raise_on_failure=False)
+    watch = judge.watch(model, sim.network.masses)
+    res = sim.run(duration=duration, raise_on_failure=False, stop_when=watch)
     steps = int(res.metadata["steps"])
     if len(res.time) < 2:
         return case(None, "stopped", res.status, steps)
@@ -439,17 +463,24 @@ def _run_case(
         sim.network.masses,
         mesh.hub,
         areas=mesh.thread_area,
-        offset_fraction=offset_fraction,
-        max_slack_time=max_slack_time,
+        offset_fraction=judge.offset_fraction,
+        max_slack_time=judge.max_slack_time,
     )
     broken = sum(name.startswith(BREAK_PREFIX) for name in res.metadata["cut_times_s"])
-    if res.complete:
-        verdict, reason = ("stable" if st.stable else "unstable"), st.reason
-    else:
-        verdict, reason = "stopped", f"{res.status}; {st.reason}"
+    verdict, reason = _verdict(res, st, watch)
     if broken:
         reason += f"; {broken} threads broke"
     return case(st, verdict, reason, steps, broken)
+
+
+def _verdict(res: Any, st: WebStability, watch: OffsetWatch | None) -> tuple[str, str]:
+    """The verdict and its reason: a complete run's, or "unstable" for a run the offset
+    watch ended (its last state broke the limit), else "stopped" with the run's status."""
+    if res.complete:
+        return ("stable" if st.stable else "unstable"), st.reason
+    if watch is not None and watch.reason is not None and not st.stable:
+        return "unstable", f"{st.reason} (run stopped at the verdict: {res.status})"
+    return "stopped", f"{res.status}; {st.reason}"
 
 
 __all__ = ["COLUMNS", "StabilityCase", "StabilitySweep", "explicit_solver", "stability_sweep"]
