@@ -1,13 +1,15 @@
-"""Stability maps of a spinning web (thesis ch. 6): a Latin-hypercube study on Dask.
+"""Stability maps of a spinning web (thesis ch. 6) at full size: a Latin-hypercube study on Dask.
 
-The reference web (20 m square, 0.5 mm Dyneema threads, 4 x 4 cells, 10 kg hub, 500 km
-orbit; ``webmbs.web.reference``) with one robot crawling from the hub to the middle of an
-edge, over four parameters: web (thread) mass 0.05-2 kg and robot mass 0.05-5 kg on log
-scales, spin rate 0.2-1 rad/s and corner-satellite mass 0.5-5 kg. Each case is one
-``webmbs.studies.web_stability_case`` run (one spin period, RK44 at three times the
-threads' axial step) judged by ``web_stability``; 40 cases (--quick: 4 cases of a quarter
-spin). The cases run in parallel on a local Dask cluster, one worker process per core; the
-study folder keeps a file per case, so a run that is stopped and started again resumes.
+The reference web (20 m square, 0.5 mm Dyneema threads, 10 x 10 cells, 121 nodes, 10 kg
+hub, 500 km orbit; ``webmbs.web.reference``) with one robot crawling from the hub to the
+middle of an edge and back at 0.5 m/s, over four parameters: web (thread) mass 0.05-2 kg and
+robot mass 0.05-5 kg on log scales, spin rate 0.2-1 rad/s and corner-satellite mass
+0.5-5 kg. Each case is one ``webmbs.studies.web_stability_case`` run of 10 spin periods with
+the implicit slack-web solver, judged by the centre-of-mass offset and stopped once that
+verdict is reached; 200 cases (--quick: 4 cases of a quarter spin on a 4 x 4 web). The
+cases run in parallel on a local Dask cluster, one worker process per core; the study
+folder keeps a file per case, so a run that is stopped and started again resumes. The
+results are on the documentation's stability-maps page (docs/maps.md).
 
 The study is the spec file ``models/web_maps.toml`` (``webmbs study models/web_maps.toml``
 runs it too); this script runs it into ``--out``. It writes the study table (``study.csv``,
@@ -16,7 +18,7 @@ spin rate and against satellite mass; robot mass against spin rate), coloured by
 fraction of stable cases, and the sensitivity tables (Spearman rank correlations, stable
 fraction per parameter bin).
 
-python models/web_stability_maps.py [--quick] [--out DIR]
+python models/web_stability_maps.py [--quick] [--out DIR]      (about 12 min on 2 cores)
 """
 
 import time
