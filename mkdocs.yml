@@ -74,6 +74,7 @@ nav:
       - Results and exports: guide/exports.md
       - Command line: guide/cli.md
       - Bad input and trust: guide/reliability.md
+  - Stability maps: maps.md
   - Validation: validation.md
   - Benchmarks: benchmarks.md
   - Design notes: design/index.md
