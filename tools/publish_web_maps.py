@@ -2,7 +2,9 @@
 
 Writes ``docs/data/web_maps.csv`` (the study table, units in the headers, with a
 provenance comment first: the command, the spec, webmbs's version and commit, the wall
-time) and ``docs/maps/*.png`` (the four pair maps), which ``docs/maps.md`` shows.
+time), the sensitivity tables (``docs/data/web_maps_sensitivity.csv``, Spearman
+correlations; ``web_maps_stable_fraction.csv``, stable fraction per parameter bin) and
+``docs/maps/*.png`` (the four pair maps), which ``docs/maps.md`` shows.
 
 python tools/publish_web_maps.py out/studies/web_maps --wall 612 [--reference DIR]
 """
@@ -51,7 +53,8 @@ def main() -> None:
     maps.mkdir(exist_ok=True)
     for png in sorted(args.study.glob("map_*.png")):
         shutil.copyfile(png, maps / png.name)
-    shutil.copyfile(args.study / "sensitivity.md", ROOT / "docs/data/web_maps_sensitivity.md")
+    for name in ("sensitivity", "stable_fraction"):
+        shutil.copyfile(args.study / f"{name}.csv", ROOT / f"docs/data/web_maps_{name}.csv")
     if args.reference is not None:
         shutil.copyfile(args.reference / "verdicts.csv", ROOT / "docs/data/web_maps_rk44.csv")
     print(f"wrote docs/data/web_maps.csv, docs/maps/*.png ({provenance.strip()})")
