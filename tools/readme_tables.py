@@ -46,6 +46,7 @@ HEADLINE_BENCH = (
     "deploy_5_segments_1_orbit",
     "web_400_nodes_1_spin",
     "web_400_nodes_4_robots_1_spin",
+    "web_400_nodes_4_robots_spins_2_10",
     "web_10001_nodes_100_steps_implicit_after_startup",
     "study_4_cases_2_workers",
 )
@@ -104,6 +105,9 @@ def per_period(r: dict) -> str:
     per = f"{r['wall_per_orbit_s']:.4f}" if per_spin is None else f"{per_spin:.1f} per spin"
     if r.get("wall_per_spin_after_startup_s") is not None:
         per += f" ({r['wall_per_spin_after_startup_s']:.2g} after start-up)"
+    if r.get("ratio_vs_taut") is not None:
+        first, last = r["timed_spins"]
+        per += f" over spins {first + 1:.0f}-{last:.0f}, x{r['ratio_vs_taut']:.0f} the taut web"
     return per
 
 
