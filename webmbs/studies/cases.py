@@ -176,10 +176,9 @@ def web_stability_case(
         InputError: an argument out of its range.
     """
     v.one_of("solver", solver, SOLVERS)
-    flags = {"stop_at_verdict": stop_at_verdict, "return_trip": return_trip}
-    for name, flag in {**flags, "slack_verdict": slack_verdict}.items():
-        if not isinstance(flag, bool):
-            raise InputError(f"'{name}' must be True or False (got {flag!r})")
+    stop_at_verdict = v.flag("stop_at_verdict", stop_at_verdict)
+    return_trip = v.flag("return_trip", return_trip)
+    slack_verdict = v.flag("slack_verdict", slack_verdict)
     spins = v.positive("spins", spins)
     model, period = _loaded_web(
         web_mass,

@@ -20,6 +20,7 @@ first violation in ``reason``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -182,13 +183,14 @@ class OffsetWatch:
         if self.size is None:
             self.size = float(np.max(np.linalg.norm(rel[0], axis=1)))
         shape = _shape(rel, np.zeros_like(rel), self.masses, self.web)
-        limit = self.fraction * self.size
-        worst = max(float(shape.in_plane[0]), abs(float(shape.along[0])))
-        if worst <= limit:
+        # web_stability's own rule, its slack-time part left out (no thread history here)
+        limits = _Limits(self.fraction, self.size, math.inf, False)
+        offsets = limits.violations(shape, 0.0)
+        if not offsets:
             return None
         self.reason = (
-            f"the web's centre-of-mass offset reached {worst:.4g} m, past {self.fraction:g} x "
-            f"its size ({limit:.4g} m): unstable"
+            f"{'; '.join(offsets)}, past {self.fraction:g} x the web's size "
+            f"({self.fraction * self.size:.4g} m): unstable"
         )
         return self.reason
 

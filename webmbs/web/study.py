@@ -361,9 +361,7 @@ def stability_sweep(
         max_slack_time = v.positive("max_slack_time", max_slack_time, "s")
     if progress is not None and not callable(progress):
         raise InputError(f"'progress' must be a function or None (got {progress!r})")
-    if not isinstance(stop_at_verdict, bool):
-        raise InputError(f"'stop_at_verdict' must be True or False (got {stop_at_verdict!r})")
-    judge = _Judge(offset_fraction, max_slack_time, stop_at_verdict)
+    judge = _Judge(offset_fraction, max_slack_time, v.flag("stop_at_verdict", stop_at_verdict))
     cases = []
     for value, label in zip(vals, names, strict=True):
         case = _run_case(value, label, build, duration, frame, solver, judge)
