@@ -23,13 +23,19 @@ def test_table_holds_the_required_materials() -> None:
 
 @pytest.mark.parametrize("name", list(MATERIALS))
 def test_entries_are_plausible_and_sourced(name: str) -> None:
-    """Every entry is in SI (kg/m^3, Pa), has a breaking strain of 0.5-10 % and a source."""
+    """Every entry is in SI (kg/m^3, Pa), has a breaking strain of 0.5-10 % (a fibre) or
+    0.1-1 % (a conducting metal, which in this linear model fails near its elastic limit:
+    aluminium 1100 at 0.24 %) and a source; a conductor's conductivity is 1e6-1e8 S/m."""
     m = MATERIALS[name]
     assert m.name == name
     assert 500.0 < m.density < 10000.0
     assert 1e10 < m.youngs_modulus < 1e12
     assert 1e8 < m.ultimate_strength < 1e10
-    assert 0.005 < m.breaking_strain < 0.10
+    if m.conductivity is None:
+        assert 0.005 < m.breaking_strain < 0.10
+    else:
+        assert 0.001 < m.breaking_strain < 0.01
+        assert 1e6 < m.conductivity < 1e8
     assert len(m.source) > 20
 
 

@@ -30,6 +30,9 @@ from webmbs.accuracy import (
 )
 from webmbs.engine.callbacks import CallbackError
 from webmbs.engine.checks import CHECK_STEPS, CHECK_STEPS_MOVING_MASS, Breaker, Monitor
+from webmbs.environment.forces import environment_forces
+from webmbs.environment.model import Environment
+from webmbs.environment.series import environment_outputs
 from webmbs.errors import AccuracyWarning, DivergenceError, InputError, SimulationError
 from webmbs.exports.topology import network_topology
 from webmbs.model.network import PointMassNetwork
@@ -77,6 +80,11 @@ class Simulation:
             strength times area) at a sample breaks there and carries no load afterwards;
             the break times are in ``results.metadata["cut_times_s"]``. Checked at every
             sample, so the break time is known to one output interval.
+        environment: perturbations beyond the point-mass Earth
+            (:class:`webmbs.environment.Environment`: zonal gravity, drag, an
+            electrodynamic tether, solar pressure), held over every step; their forces are
+            in the results (``zonal_force_total``, ``environment_force``, ...). None (the
+            default) or an empty environment: the run of the point-mass Earth, bit for bit.
     """
 
     def __init__(
@@ -86,6 +94,7 @@ class Simulation:
         solver: SolverSettings | None = None,
         samples_per_orbit: int = 200,
         break_overloaded: bool = True,
+        environment: Environment | None = None,
     ) -> None:
         self.break_overloaded = v.flag("break_overloaded", break_overloaded)
         v.one_of("frame", frame, FRAME_NAMES)
@@ -126,6 +135,8 @@ class Simulation:
             raise InputError(
                 f"co-rotation ('co_rotation_rate') needs frame 'orbital' (got {frame!r})"
             )
+        self.environment = environment
+        self.environment_forces = environment_forces(environment, self.network, model, frame)
 
     @property
     def engine_frame(self) -> InertialFrame | OrbitalFrame | CoRotatingFrame:
@@ -191,7 +202,10 @@ class Simulation:
             raise InputError(f"'stop_when' must be a function or None (got {stop_when!r})")
         warnings = self._preflight(duration)
         built = engine.build(
-            self.network, self.engine_frame, thread_law=self.solver.engine_thread_law
+            self.network,
+            self.engine_frame,
+            thread_law=self.solver.engine_thread_law,
+            environment=self.environment_forces,
         )
         monitor = self._monitor(built, warnings)
         user_stop = None if stop_when is None else _UserStop(monitor, stop_when)
@@ -247,10 +261,12 @@ class Simulation:
 
     def _conservation(self, traj: engine.Trajectory, entries: dict) -> Drift | None:
         """The Jacobi integral's (circular reference orbit) or the energy's drift per orbit
-        over a complete, unforced run (no motors, drives, robots or cuts; not in the Hill
-        frame, whose linearised field conserves another integral), else None."""
+        over a complete, unforced run (no motors, drives, robots, cuts or environment; not in
+        the Hill frame, whose linearised field conserves another integral), else None."""
         net = self.network
         if self.frame.name == "hill" or net.torques or net.drives or net.robots:
+            return None
+        if self.environment_forces is not None:  # forced: drag, EDT and SRP do work
             return None
         if traj.cut_times or len(traj.time) < 3 or traj.status != "complete":
             return None
@@ -422,6 +438,14 @@ class Simulation:
             body_masses=traj.body_masses,
         )
         entries = {**entries, "com_offset": self._com_offset(traj.time, entries)}
+        if self.environment_forces is not None:
+            bodies = self.frame.bodies_to_inertial(traj.time, traj.bodies)
+            entries = {
+                **entries,
+                **environment_outputs(
+                    self.environment_forces, self.frame, traj.time, r, vel, bodies
+                ),
+            }
         extra = getattr(self.model, "extra_outputs", None)
         if extra is not None:
             entries = {**entries, **extra(self.network, traj.time, entries)}
@@ -445,6 +469,7 @@ class Simulation:
             "topology": network_topology(self.network),
             "cut_times_s": dict(traj.cut_times),
             "diverged": traj.diverged,
+            "environment": None if self.environment is None else jsonable(self.environment),
         }
         if not math.isfinite(traj.wall_time):
             metadata["wall_time_s"] = None

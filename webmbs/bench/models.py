@@ -25,6 +25,14 @@ def stiff_tether() -> wm.TetherSystem:
     return reference_dumbbell(tether, end_mass=10.0, psi=5 * deg)
 
 
+def conducting_tether() -> wm.TetherSystem:
+    """The stiff tether above with the cross-section of its 3 g/m as aluminium, 1.11e-6 m^2
+    (a 1.19 mm wire), between 100 kg ends: the environment rows' model (drag on its
+    diameter, an OML current). With 10 kg ends its EDT force would be half its tension."""
+    tether = dataclasses.replace(stiff_tether().tether, area=3e-3 / 2710.0)
+    return reference_dumbbell(tether, end_mass=100.0, psi=5 * deg)
+
+
 def chain20() -> wm.TetherSystem:
     """20 nodes of 1 kg, 1 m apart, k = 100 N/m (the exudyn-notes benchmark chain)."""
     tether = wm.Tether(

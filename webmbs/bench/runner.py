@@ -51,11 +51,13 @@ from webmbs.bench.cores import (
     run_study_case,
     thread_comparison,
 )
+from webmbs.bench.environment import ENVIRONMENT_ROWS, unperturbed_comparison
 from webmbs.bench.floor import equal_accuracy, floor_comparison
 from webmbs.bench.models import (
     _deploy_chain,
     _web,
     chain20,
+    conducting_tether,
     dumbbell,
     mmet_spinup,
     stiff_tether,
@@ -96,6 +98,8 @@ class BenchCase:
     timed_after_spins: float = 0.0
     # the same web without robots, run with its taut default over the same window
     taut_build: Callable[[], Any] | None = None
+    # the run's environment (webmbs.bench.environment), compared with the run without
+    environment: Callable[[], Any] | None = None
 
     def __post_init__(self) -> None:
         if self.startup_steps and (self.steps is None or self.startup_steps % self.steps):
@@ -207,6 +211,16 @@ CASES = (
         stiff_tether,
         1.0,
         tension_only=False,
+    ),
+    *(
+        BenchCase(
+            f"tether_100_segments_1_orbit_{suffix}",
+            f"the 100-segment tether above as a 1.2 mm aluminium wire, 1 orbit, with {what}",
+            conducting_tether,
+            1.0,
+            environment=env,
+        )
+        for suffix, what, env in ENVIRONMENT_ROWS
     ),
     BenchCase(
         "chain_20_nodes_1_orbit", "20-node chain, k = 100 N/m, 1 kg nodes, 1 orbit", chain20, 1.0
@@ -366,6 +380,7 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
         period = sim.orbit_period if spin_period is None else spin_period
         out.update(equal_accuracy(sim, case.accuracy_window * period, out["wall_per_orbit_s"]))
     out["threads"] = sim.solver.threads
+    out.update(unperturbed_comparison(case, sim, duration, traj.wall_time, repeat))
     out.update(dict.fromkeys(THREAD_KEYS))
     if case.compare_threads:
         out.update(thread_comparison(case, sim, duration, traj, repeat))
@@ -381,7 +396,8 @@ def _simulation(case: BenchCase) -> tuple[wm.Simulation, float, float | None]:
     model = case.build()
     is_web = case.spins is not None or case.steps is not None or case.steps_per_spin is not None
     if not is_web:  # a tether: default solver, orbits
-        sim = wm.Simulation(model, frame=case.frame)
+        env = None if case.environment is None else case.environment()
+        sim = wm.Simulation(model, frame=case.frame, environment=env)
         return sim, case.orbits * sim.orbit_period, None
     spin_period = model.spin_period
     solver = model.solver(
@@ -431,6 +447,7 @@ def _best_run(
             sim.engine_frame,
             tension_only=case.tension_only,
             thread_law=sim.solver.engine_thread_law,
+            environment=sim.environment_forces,
         )
         build_s = time.perf_counter() - t0
         traj = engine.integrate(built, sim.solver, duration)

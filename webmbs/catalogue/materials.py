@@ -40,6 +40,8 @@ class Material:
             ``source``), ``"unverified"`` (recalled from ``source``, not rechecked) or
             ``"illustrative"``; see :data:`~webmbs.catalogue.table.CONFIDENCE_LEVELS`. The
             repr shows it when it is not ``"cited"``.
+        conductivity: Electrical conductivity [S/m], > 0, for a conducting (electrodynamic)
+            tether; None (default) for an insulator or when not known.
     """
 
     name: str
@@ -48,6 +50,7 @@ class Material:
     ultimate_strength: float
     source: str
     confidence: str = field(default="cited", repr=False)
+    conductivity: float | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
@@ -64,6 +67,9 @@ class Material:
         if not isinstance(self.source, str) or not self.source.strip():
             raise InputError(f"'source' must be a non-empty string (got {self.source!r})")
         check_confidence(self.confidence)
+        if self.conductivity is not None:
+            sigma = check.positive("conductivity", self.conductivity, "S/m")
+            object.__setattr__(self, "conductivity", sigma)
         object.__setattr__(self, "density", density)
         object.__setattr__(self, "youngs_modulus", modulus)
         object.__setattr__(self, "ultimate_strength", strength)
@@ -171,6 +177,20 @@ _TABLE: tuple[Material, ...] = (
         ),
         confidence="unverified",  # quoted from memory, not rechecked against the paper
     ),
+    Material(
+        name="Aluminium 1100-H19",
+        density=2710.0,
+        youngs_modulus=69e9,
+        ultimate_strength=0.165e9,
+        source=(
+            "ASM Handbook vol. 2 (1990), aluminium 1100 (99.0 % Al), hard temper: density "
+            "2.71 g/cm^3, modulus 69 GPa, tensile strength about 165 MPa, conductivity about "
+            "57-59 % IACS (3.3-3.4e7 S/m). The bare tapes and wires of electrodynamic "
+            "deorbit tethers are of this kind."
+        ),
+        confidence="unverified",  # recalled from the handbook, not rechecked
+        conductivity=3.4e7,
+    ),
 )
 
 #: Canonical name -> :class:`Material` (read-only).
@@ -192,6 +212,9 @@ _ALIASES: Mapping[str, str] = MappingProxyType(
         "steel": "Steel wire 1960",
         "steelwire": "Steel wire 1960",
         "cnt": "CNT yarn",
+        "aluminium": "Aluminium 1100-H19",
+        "aluminum": "Aluminium 1100-H19",
+        "al1100": "Aluminium 1100-H19",
         "carbonnanotube": "CNT yarn",
         "carbonnanotubeyarn": "CNT yarn",
     }

@@ -13,7 +13,8 @@ item numbers, and so the results to the last bit):
 * threads: an ``ObjectConnectorSpringDamper`` per segment (here), whose tension-only law
   goes in after the first Assemble (:mod:`webmbs.engine.tension_law`);
 * length drives (:mod:`webmbs.engine.drives`) and crawling robots
-  (:mod:`webmbs.engine.robots`), whose pre-step hooks run once per step.
+  (:mod:`webmbs.engine.robots`), whose pre-step hooks run once per step;
+* the environment's held loads (:mod:`webmbs.engine.environment`), when there is one.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import numpy as np
 
 from webmbs.engine._exudyn import exu, items
 from webmbs.engine.bodies import add_rigid_bodies
+from webmbs.engine.environment import EnvironmentLoads
 from webmbs.engine.frame_terms import add_frame_terms
 from webmbs.engine.gravity import add_gravity, co_rotation_hook
 from webmbs.engine.motors import add_torques
@@ -101,6 +103,7 @@ def build(
     *,
     tension_only: bool = True,
     thread_law: str = "symbolic",
+    environment: Any = None,
 ) -> BuiltSystem:
     """Build and assemble the Exudyn system of ``network`` in ``frame``.
 
@@ -114,6 +117,9 @@ def build(
             ``"symbolic"`` (the symbolic user function, for explicit solvers) or
             ``"active_set"`` (linear springs switched after each converged Newton solve,
             for generalised-alpha; :mod:`webmbs.engine.tension_law`).
+        environment: an :class:`~webmbs.environment.forces.EnvironmentForces`, whose
+            forces are held over every step (:mod:`webmbs.engine.environment`); None for
+            none.
 
     Returns:
         The assembled system, with its pre-step hooks and active set.
@@ -138,6 +144,7 @@ def build(
     _add_threads(built)
     runtimes = [drive_engine.add_drive(built, network, drive) for drive in network.drives]
     built.robots = robot_engine.add_robots(built, network)
+    loads = None if environment is None else EnvironmentLoads(built, environment)
     built.mbs.Assemble()
     _install_laws(built, runtimes, tension_only, thread_law)
     if runtimes:
@@ -146,6 +153,8 @@ def build(
         built.pre_step_hooks.append(co_rotation_hook(built, frame, grounds))
     if built.robots:
         built.pre_step_hooks.append(robot_engine.robot_hook(built))
+    if loads is not None:
+        built.pre_step_hooks.append(loads.hook)
     return built
 
 

@@ -70,6 +70,10 @@ class InertialFrame:
     ) -> tuple[np.ndarray, np.ndarray]:
         return np.asarray(r, dtype=float), np.asarray(v_, dtype=float)
 
+    def axes_to_inertial(self, t: float) -> np.ndarray:
+        """Identity: the rotation taking these axes to inertial ones at ``t`` [s]."""
+        return np.eye(3)
+
     def relative_to_inertial(
         self, t: np.ndarray, dq: np.ndarray, dqd: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
@@ -147,6 +151,11 @@ class OrbitalFrame:
     def _rotation(self, t: np.ndarray) -> np.ndarray:
         """Inertial-from-frame rotation at times t, shape (..., 3, 3)."""
         return self.basis @ _rz(self.mean_motion * np.asarray(t, dtype=float))
+
+    def axes_to_inertial(self, t: float) -> np.ndarray:
+        """The rotation (3, 3) taking these axes to inertial ones at ``t`` [s]
+        (v_inertial = R @ v_frame, for a vector such as a force)."""
+        return self._rotation(float(t))
 
     def to_inertial(
         self, t: np.ndarray, q: np.ndarray, qd: np.ndarray
@@ -342,6 +351,10 @@ class CoRotatingFrame:
     ) -> tuple[np.ndarray, np.ndarray]:
         """These coordinates from inertial r [m], v [m/s]."""
         return self.from_base(t, *self.base.from_inertial(t, r, v_))
+
+    def axes_to_inertial(self, t: float) -> np.ndarray:
+        """The rotation (3, 3) taking these axes to inertial ones at ``t`` [s]."""
+        return self.base.axes_to_inertial(t) @ self.base_from_engine(float(t))
 
     def earth_position(self, t: float) -> np.ndarray:
         """The Earth's centre [m] in these coordinates at time ``t`` [s]."""

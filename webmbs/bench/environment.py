@@ -1,0 +1,85 @@
+"""The environment's benchmark rows: the 100-segment tether for one orbit with each
+perturbation on, and all of them together, against the same run without (measured in the
+same row: ``unperturbed_wall_s`` and ``ratio_vs_unperturbed``, the issue's goal at most 1.5
+with everything on). Every other row carries the keys as None."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import webmbs as wm
+from webmbs import engine
+from webmbs.environment import (
+    BareTether,
+    ChapmanIonosphere,
+    Drag,
+    Electrodynamic,
+    Environment,
+    SolarPressure,
+    ZonalGravity,
+)
+
+ENVIRONMENT_KEYS = ("environment_parts", "unperturbed_wall_s", "ratio_vs_unperturbed")
+
+#: the bench tether's ends (webmbs.bench.models.stiff_tether), 0.5 m^2 each
+_ENDS = {"lower": 0.5, "upper": 0.5}
+
+
+def _zonal() -> Environment:
+    return Environment(gravity=ZonalGravity(j_max=6))
+
+
+def _drag() -> Environment:
+    return Environment(drag=Drag(areas=_ENDS))
+
+
+def _edt() -> Environment:
+    bare = BareTether(plasma=ChapmanIonosphere(), material=wm.material("aluminium"))
+    return Environment(electrodynamic=Electrodynamic(current=bare))
+
+
+def _srp() -> Environment:
+    return Environment(solar_pressure=SolarPressure(areas=_ENDS))
+
+
+def _everything() -> Environment:
+    return Environment(
+        gravity=_zonal().gravity,
+        drag=_drag().drag,
+        electrodynamic=_edt().electrodynamic,
+        solar_pressure=_srp().solar_pressure,
+    )
+
+
+#: (row suffix, what is on, the environment)
+ENVIRONMENT_ROWS: tuple[tuple[str, str, Callable[[], Environment]], ...] = (
+    ("zonal_j6", "zonal gravity J2..J6", _zonal),
+    ("drag", "drag on the ends (0.5 m^2) and the 1.2 mm wire, exponential atmosphere", _drag),
+    ("edt_oml", "a bare aluminium EDT under OML in a Chapman layer, aligned dipole", _edt),
+    ("srp", "solar pressure on the ends", _srp),
+    ("environment_all", "all four together", _everything),
+)
+
+
+def unperturbed_comparison(
+    case: Any, sim: wm.Simulation, duration: float, wall_s: float, repeat: int
+) -> dict[str, Any]:
+    """The environment keys of ``case``'s row: the same model without its environment,
+    best of ``repeat`` runs over ``duration`` [s], against the row's ``wall_s`` [s]."""
+    if case.environment is None:
+        return dict.fromkeys(ENVIRONMENT_KEYS)
+    plain = wm.Simulation(sim.model, frame=case.frame)
+    best = float("inf")
+    for _ in range(repeat):
+        built = engine.build(
+            plain.network, plain.engine_frame, thread_law=plain.solver.engine_thread_law
+        )
+        traj = engine.integrate(built, plain.solver, duration)
+        built.release()
+        best = min(best, traj.wall_time)
+    return {
+        "environment_parts": list(sim.environment.parts),
+        "unperturbed_wall_s": best,
+        "ratio_vs_unperturbed": wall_s / best,
+    }
