@@ -75,6 +75,24 @@ def _named(network: PointMassNetwork, areas: Any, what: str) -> tuple[np.ndarray
     return on_anchor, on_body
 
 
+def _check_epoch(environment: Environment) -> None:
+    """Refuse an epoch outside the range of the run's NRLMSIS or IGRF model."""
+    from webmbs.environment.atmosphere import MsisAtmosphere, msis_moment
+    from webmbs.environment.magnetic import IgrfField, igrf_moment
+
+    checks = []
+    if environment.drag is not None and isinstance(environment.drag.atmosphere, MsisAtmosphere):
+        checks.append(("NRLMSIS", msis_moment))
+    edt = environment.electrodynamic
+    if edt is not None and isinstance(edt.field, IgrfField):
+        checks.append(("IGRF", igrf_moment))
+    for name, check_moment in checks:
+        try:
+            check_moment(environment.epoch)
+        except InputError as exc:
+            raise InputError(f"'epoch' is outside the {name} model's range: {exc}") from None
+
+
 def _some(names: list[str], limit: int = 8) -> str:
     """The first ``limit`` names, and how many more."""
     more = f" and {len(names) - limit} more" if len(names) > limit else ""
@@ -138,6 +156,7 @@ class EnvironmentForces:
         period: float = 5553.6,
     ) -> None:
         self.env = environment
+        _check_epoch(environment)
         interval = environment.update_interval
         #: how long the engine holds an evaluation [s] (Environment.update_interval)
         self.interval = UPDATE_FRACTION * period if interval is None else interval

@@ -197,7 +197,7 @@ def _naive_utc(moment: Any) -> datetime:
     )
 
 
-def _checked_moment(moment: Any) -> datetime:
+def igrf_moment(moment: Any) -> datetime:
     """``moment`` as a naive UTC datetime inside the coefficient file's range."""
     when = _naive_utc(moment)
     first, last = coefficient_range()
@@ -260,7 +260,7 @@ class IgrfField:
         position below 0.9 R_EARTH.
         """
         ppigrf = _ppigrf()
-        when = _checked_moment(moment)
+        when = igrf_moment(moment)
         r, radius = _positions(r_fixed, IGRF_MIN_RADIUS)
         colatitude = np.arccos(np.clip(r[:, 2] / radius, -1.0, 1.0))
         longitude = np.arctan2(r[:, 1], r[:, 0])
@@ -286,7 +286,7 @@ def dipole_of(field: IgrfField, moment: Moment) -> DipoleField:
     """
     if not isinstance(field, IgrfField):
         raise InputError(f"'field' must be an IgrfField (got {check.short_value(field)})")
-    when = _checked_moment(moment)
+    when = igrf_moment(moment)
     g, h = _coefficients()
     g10, g11, h11 = (
         _interpolate_in_time(series, when) for series in (g[(1, 0)], g[(1, 1)], h[(1, 1)])
