@@ -70,6 +70,7 @@ nav:
       - MMET and throws: guide/mmet.md
       - Deployment and retrieval: guide/deployment.md
       - Webs and robots: guide/webs.md
+      - The orbital environment: guide/environment.md
       - Studies: guide/studies.md
       - Results and exports: guide/exports.md
       - Command line: guide/cli.md
@@ -82,6 +83,7 @@ nav:
       - webmbs: api/index.md
       - webmbs.model: api/model.md
       - webmbs.orbits: api/orbits.md
+      - webmbs.environment: api/environment.md
       - webmbs.catalogue: api/catalogue.md
       - webmbs.results: api/results.md
       - webmbs.web: api/web.md

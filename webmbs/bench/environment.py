@@ -34,9 +34,15 @@ def _drag() -> Environment:
     return Environment(drag=Drag(areas=_ENDS))
 
 
+#: the EDT's switch-on [s]: four transverse periods of the wire (2 L / sqrt(T / lambda),
+#: about 250 s); switched on at once it rings for the whole orbit and the implicit solver
+#: needs twice the Newton iterations (docs/guide/environment.md)
+SWITCH_ON = 1000.0
+
+
 def _edt() -> Environment:
     bare = BareTether(plasma=ChapmanIonosphere(), material=wm.material("aluminium"))
-    return Environment(electrodynamic=Electrodynamic(current=bare))
+    return Environment(electrodynamic=Electrodynamic(current=bare, switch_on=SWITCH_ON))
 
 
 def _srp() -> Environment:
@@ -56,7 +62,12 @@ def _everything() -> Environment:
 ENVIRONMENT_ROWS: tuple[tuple[str, str, Callable[[], Environment]], ...] = (
     ("zonal_j6", "zonal gravity J2..J6", _zonal),
     ("drag", "drag on the ends (0.5 m^2) and the 1.2 mm wire, exponential atmosphere", _drag),
-    ("edt_oml", "a bare aluminium EDT under OML in a Chapman layer, aligned dipole", _edt),
+    (
+        "edt_oml",
+        "a bare aluminium EDT under OML in a Chapman layer, aligned dipole, switched on over "
+        "1000 s",
+        _edt,
+    ),
     ("srp", "solar pressure on the ends", _srp),
     ("environment_all", "all four together", _everything),
 )

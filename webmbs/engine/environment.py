@@ -1,7 +1,11 @@
 """The environment's forces in the Exudyn system: evaluated at intervals, held between.
 
-A ``LoadForceVector`` on every anchor (point masses and attachment points) and on every
-rigid body's centre of mass carries the forces, set when they are evaluated. (One
+In the rotating frames the point masses' forces go into the ``forceVector`` of their
+frame-term objects (:mod:`webmbs.engine.frame_terms`), on top of those objects' own load;
+a ``LoadForceVector`` carries them in the inertial frame and with length drives (which
+rewrite the frame terms), and always on attachment points and on every rigid body's
+centre of mass. The loads cost the implicit solver 30 us a step on the 100-segment
+tether (13 %); the frame terms' vectors nothing. (One
 ``ObjectGenericODE2`` over all nodes with the forces as its ``forceVector`` would cost one
 call instead of one a node, but its dense 3n x 3n block slows every implicit step: +100 us
 a step on the 100-segment tether, against +30-60 us for its 101 loads.)
@@ -24,6 +28,7 @@ import numpy as np
 
 from webmbs.engine._exudyn import exu, items
 from webmbs.engine.drives import anchor_kinematics, current_masses
+from webmbs.engine.frame_terms import frame_triplets
 from webmbs.orbits.frames import OrbitalFrame
 
 _OUT = exu.OutputVariableType
@@ -36,8 +41,16 @@ class EnvironmentLoads:
 
     def __init__(self, built: Any, forces: Any) -> None:
         self.built, self.forces = built, forces
-        mbs = built.mbs
-        self.anchor_loads = [_load(mbs, mk) for mk in built.markers]
+        mbs, network = built.mbs, built.network
+        self.n_nodes = network.n_nodes
+        # the nodes' frame-term objects carry the forces on top of their own load (no new
+        # items in the solver's loop); without them, or when drives rewrite them, loads do
+        self.frame_loads = None
+        if built.frame_objects and not network.drives:
+            load = frame_triplets(network.masses, built.reference, built.frame)[2]
+            self.frame_loads = np.reshape(load, (-1, 3))
+        on_loads = built.markers[self.n_nodes :] if self.frame_loads is not None else built.markers
+        self.anchor_loads = [_load(mbs, mk) for mk in on_loads]
         body_markers = [
             mbs.AddMarker(items.MarkerBodyPosition(bodyNumber=o, localPosition=[0.0] * 3))
             for o in built.body_objects
@@ -87,6 +100,11 @@ class EnvironmentLoads:
         to_engine = built.frame.axes_to_inertial(t + 0.5 * h)  # engine = R^T inertial
         anchors = np.asarray(anchors) @ to_engine
         mbs = built.mbs
+        if self.frame_loads is not None:
+            on_nodes = (self.frame_loads + anchors[: self.n_nodes]).tolist()
+            for obj, force in zip(built.frame_objects, on_nodes, strict=True):
+                mbs.SetObjectParameter(obj, "forceVector", force)
+            anchors = anchors[self.n_nodes :]
         for load, force in zip(self.anchor_loads, anchors.tolist(), strict=True):
             mbs.SetLoadParameter(load, "loadVector", force)
         if self.body_loads:

@@ -66,7 +66,10 @@ def segment_drag(
     m = v_rel.shape[0]
     chord = _vectors("chord", chord, "m", m)
     return segment_kernel(
-        _per_item("rho", rho, m), v_rel, chord, _per_item("diameter", diameter, m),
+        _per_item("rho", rho, m),
+        v_rel,
+        chord,
+        _per_item("diameter", diameter, m),
         _per_item("cd", cd, m),
     )
 

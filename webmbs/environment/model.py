@@ -105,7 +105,7 @@ class ConstantCurrent:
             object.__setattr__(self, "current", check.real("current", self.current, "A"))
 
     def at(self, t: float) -> float:
-        """The current at ``t`` [s] [A] (a function's value is checked to be finite)."""
+        """The current [A] at ``t`` [s] (a function's value is checked to be finite)."""
         if callable(self.current):
             return check.callback_value("current", self.current, t, unit="A")
         return float(self.current)
@@ -173,12 +173,18 @@ class Electrodynamic:
         field_refresh: how often an IGRF field is evaluated [s]; between evaluations the
             field moves with a dipole of the same moment (an IGRF evaluation costs about
             14 ms; the dipole follows the motion, IGRF's non-dipole part is held).
+        switch_on: the current rises from 0 at t = 0 to its value at ``switch_on`` [s] as
+            (1 - cos(pi t / switch_on)) / 2 (a soft start; 0: on at once). A tether that
+            starts straight and feels its whole Lorentz load at once rings transversely,
+            undamped, for the rest of the run; a switch-on over a few of its transverse
+            periods (2 L / sqrt(T / lambda)) does not.
     """
 
     current: ConstantCurrent | BareTether
     field: DipoleField | IgrfField | UniformField = field(default_factory=DipoleField)
     chain: str = "tether"
     field_refresh: float = 30.0
+    switch_on: float = 0.0
 
     def __post_init__(self) -> None:
         _is(
@@ -197,6 +203,13 @@ class Electrodynamic:
             raise InputError(f"'chain' must be a chain name (got {self.chain!r})")
         refresh = check.positive("field_refresh", self.field_refresh, "s")
         object.__setattr__(self, "field_refresh", refresh)
+        object.__setattr__(self, "switch_on", check.non_negative("switch_on", self.switch_on, "s"))
+
+    def ramp(self, t: float) -> float:
+        """The switch-on's factor on the current at ``t`` [s], 0 to 1."""
+        if t >= self.switch_on:
+            return 1.0
+        return 0.5 * (1.0 - math.cos(math.pi * max(t, 0.0) / self.switch_on))
 
 
 @dataclass(frozen=True)
