@@ -74,8 +74,9 @@ def test_drag_decays_the_orbit_alike_in_the_inertial_and_orbital_frames():
 
 
 def test_the_default_update_interval_changes_the_decay_by_less_than_1e_4():
-    """Held for a thousandth of an orbit, evaluated at its middle: second order in the
-    interval (measured 1e-6 of the drop)."""
+    """Held for a five-hundredth of an orbit (11 s), evaluated at its middle: measured
+    5.4e-5 of the drop against every step (the librating ends' wind and density held over
+    the interval), far below any density model's uncertainty (tens of per cent)."""
     every = dataclasses.replace(DRAG, update_interval=0.0)
     drops = [
         _drop(wm.Simulation(_dumbbell(), environment=e).run(orbits=0.3)) for e in (every, DRAG)

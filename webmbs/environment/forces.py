@@ -145,7 +145,7 @@ class EnvironmentForces:
         environment: the parts that are on.
         network: the model's network (segments, names, masses).
         body: the central body (its gravitational parameter, radius and rotation rate).
-        period: the orbit period [s] (the default update interval is a thousandth of it).
+        period: the orbit period [s] (the default update interval is a five-hundredth of it).
     """
 
     def __init__(

@@ -28,7 +28,7 @@ from webmbs.errors import InputError
 DEFAULT_EPOCH = datetime(2020, 1, 1)
 
 #: The default update interval of the forces, as a fraction of the orbit period [-].
-UPDATE_FRACTION = 1e-3
+UPDATE_FRACTION = 2e-3
 
 #: The solar radiation pressure at 1 AU, Phi / c with Phi = 1361 W/m^2 [N/m^2].
 SOLAR_PRESSURE_1AU = 1361.0 / 299_792_458.0
@@ -248,10 +248,11 @@ class Environment:
         update_interval: the forces are evaluated at the first step start at least this
             long after the last evaluation [s], at the middle of that interval (the state
             predicted there under point-mass gravity), and held in the engine's axes until
-            the next; 0: every step, at its midpoint; None (the default): a thousandth of
-            the orbit period (5.5 s in low orbit), since one evaluation costs as much as an
-            implicit step of a 100-segment tether and the perturbations vary over the
-            orbit (``docs/guide/environment.md`` measures the difference).
+            the next; 0: every step, at its midpoint; None (the default): a five-hundredth
+            of the orbit period (11 s in low orbit), since one evaluation of every part
+            costs about 1 ms, four implicit steps of a 100-segment tether, and the
+            perturbations vary over the orbit (``docs/guide/environment.md`` measures the
+            difference).
     """
 
     gravity: ZonalGravity | None = None
