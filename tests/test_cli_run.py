@@ -261,6 +261,9 @@ CONVERTED_SCRIPTS = [
     ("web_robots", 1.0, ("case=asymmetric",)),
     ("triangular_web_furoshiki", 1.0, ()),
     ("web_spin_up", 1.0, ("torque=4",)),
+    ("edt_deorbit", 60.0, ()),
+    ("drag_hanging_tether", 60.0, ()),
+    ("j2_mmet", 20.0, ("j_max=6",)),
 ]
 
 
