@@ -38,12 +38,16 @@ HEADLINE_CHECKS = (
     "co_rotating_taut_web_position_error",
     "robots_conserve_angular_momentum_asymmetric",
     "spin_tension_mesh_richardson",
+    "env_j2_raan_rate",
+    "env_drag_circular_decay",
+    "env_edt_constant_current_decay",
 )
 HEADLINE_BENCH = (
     "dumbbell_10_orbits",
     "tether_100_segments_1_orbit",
     "mmet_spinup_0.1_orbit",
     "deploy_5_segments_1_orbit",
+    "tether_100_segments_1_orbit_environment_all",
     "web_400_nodes_1_spin",
     "web_400_nodes_4_robots_1_spin",
     "web_400_nodes_4_robots_spins_2_10",
@@ -108,6 +112,8 @@ def per_period(r: dict) -> str:
     if r.get("ratio_vs_taut") is not None:
         first, last = r["timed_spins"]
         per += f" over spins {first + 1:.0f}-{last:.0f}, x{r['ratio_vs_taut']:.0f} the taut web"
+    if r.get("ratio_vs_unperturbed") is not None:
+        per += f", x{r['ratio_vs_unperturbed']:.2f} the unperturbed run"
     return per
 
 
