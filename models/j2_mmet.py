@@ -11,7 +11,7 @@ the argument of), in the inertial frame, with the Earth's zonal harmonics
 
 Reported: the centre of mass's osculating RAAN and argument of perigee over time, their
 secular rates (a line fitted with 4 harmonics of the mean anomaly removed, as
-validation/environment.py's ``_secular_fit`` does) against the first-order secular theory
+``webmbs.environment.fitted_secular_rate`` does) against the first-order secular theory
 of J2 (``webmbs.environment.secular_rates``; Vallado ch. 9, environment.md: dRAAN/dt =
 -(3/2) n J2 (R/p)^2 cos i), with the relative difference; the same fit on the point-mass
 Earth (the extended body's own coupling, zero for a point); and the facility's spin rate and
@@ -28,8 +28,9 @@ import numpy as np
 
 import webmbs as wm
 from webmbs.cli import resolve_parameters, script_args
-from webmbs.environment import Environment, ZonalGravity, secular_rates
+from webmbs.environment import Environment, ZonalGravity, fitted_secular_rate, secular_rates
 from webmbs.model import mmet_parameters, mmet_system
+from webmbs.orbits import mean_from_true
 from webmbs.units import deg, km
 from webmbs.viz import compare_plot
 
@@ -72,16 +73,6 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
     return sim, p["orbits"] * sim.orbit_period
 
 
-def secular_slope(t: np.ndarray, y: np.ndarray, phase: np.ndarray, harmonics: int = 4) -> float:
-    """The slope of ``y`` over ``t`` fitted with harmonics of ``phase`` (the mean anomaly)
-    removed (the idea of validation/environment.py's ``_secular_fit``)."""
-    cols = [np.ones_like(t), t - t.mean()]
-    for k in range(1, harmonics + 1):
-        cols += [np.cos(k * phase), np.sin(k * phase)]
-    coef, *_ = np.linalg.lstsq(np.column_stack(cols), y, rcond=None)
-    return float(coef[1])
-
-
 def node_and_perigee(res: wm.Results) -> dict[str, np.ndarray]:
     """The centre of mass's osculating RAAN, argument of perigee and mean anomaly [rad],
     unwrapped."""
@@ -89,20 +80,17 @@ def node_and_perigee(res: wm.Results) -> dict[str, np.ndarray]:
         wm.elements_from_state(r, v)
         for r, v in zip(res["com_position"].values, res["com_velocity"].values, strict=True)
     ]
-    e = np.array([el.eccentricity for el in elements])
-    f = np.array([el.true_anomaly for el in elements])
-    big_e = 2.0 * np.arctan(np.sqrt((1 - e) / (1 + e)) * np.tan(0.5 * f))
     return {
         "raan": np.unwrap([el.raan for el in elements]),
         "argp": np.unwrap([el.arg_perigee for el in elements]),
-        "mean": np.unwrap(big_e - e * np.sin(big_e)),
+        "mean": np.unwrap([mean_from_true(el.true_anomaly, el.eccentricity) for el in elements]),
     }
 
 
 def rates(res: wm.Results) -> tuple[dict[str, np.ndarray], dict[str, float]]:
     """The elements over time and the fitted secular rates of RAAN and perigee [rad/s]."""
     el = node_and_perigee(res)
-    return el, {k: secular_slope(res.time, el[k], el["mean"]) for k in ("raan", "argp")}
+    return el, {k: fitted_secular_rate(res.time, el[k], el["mean"]) for k in ("raan", "argp")}
 
 
 def spin_text(res: wm.Results) -> str:

@@ -201,3 +201,18 @@ def test_secular_rates_bad_inputs():
         secular_rates(7e6, 1.0, 0.0, MU, R, j2)
     with pytest.raises(InputError, match="'inclination'"):
         secular_rates(7e6, 0.0, math.nan, MU, R, j2)
+
+
+def test_fitted_secular_rate_removes_short_period_terms():
+    """A line plus harmonics of the phase, as osculating elements under J2 look: the fit
+    returns the slope to round-off; a plain line through 2.3 periods keeps 8e-4 of it."""
+    from webmbs.environment import fitted_secular_rate
+
+    t = np.linspace(0.0, 2.3 * 5600.0, 400)
+    phase = 2 * np.pi * t / 5600.0
+    angle = 0.3 - 1e-6 * t + 4e-4 * np.sin(2 * phase) + 1e-4 * np.cos(phase)
+    assert fitted_secular_rate(t, angle, phase) == pytest.approx(-1e-6, rel=1e-9)
+    plain = np.polyfit(t, angle, 1)[0]
+    assert abs(plain / -1e-6 - 1) > 1e-4
+    with pytest.raises(InputError, match="'t', 'angle' and 'phase'"):
+        fitted_secular_rate(t, angle[:-1], phase)

@@ -37,12 +37,14 @@ from webmbs.environment import (
     ExponentialAtmosphere,
     SolarPressure,
     ZonalGravity,
+    fitted_secular_rate,
     secular_rates,
 )
 from webmbs.environment.earth import earth_angle, fixed_from_inertial, moment_at, sidereal_angle
 from webmbs.environment.magnetic import UniformField
 from webmbs.environment.model import BareTether
 from webmbs.environment.plasma import UniformPlasma
+from webmbs.orbits import mean_from_true
 from webmbs.orbits.constants import OMEGA_EARTH
 from webmbs.orbits.eclipse import JD_J2000, julian_date, sun_direction
 from webmbs.units import deg, km
@@ -73,22 +75,6 @@ def _pair(length: float, mass: float, orbit: wm.Orbit, psi: float = 0.0) -> wm.T
     )
 
 
-def _secular_fit(t: np.ndarray, angle: np.ndarray, phase: np.ndarray, harmonics: int = 4):
-    """The slope [rad/s] of ``angle`` over ``t`` fitted with short-period harmonics of
-    ``phase`` (the mean anomaly) removed."""
-    cols = [np.ones_like(t), t - t.mean()]
-    for k in range(1, harmonics + 1):
-        cols += [np.cos(k * phase), np.sin(k * phase)]
-    coef, *_ = np.linalg.lstsq(np.column_stack(cols), angle, rcond=None)
-    return float(coef[1])
-
-
-def _mean_anomaly(f: float, e: float) -> float:
-    """The mean anomaly [rad] of true anomaly ``f`` [rad] on an ellipse of eccentricity e."""
-    big_e = 2.0 * np.arctan(np.sqrt((1 - e) / (1 + e)) * np.tan(0.5 * f))
-    return float(big_e - e * np.sin(big_e))
-
-
 def _elements(res: wm.Results) -> list:
     r, v = res["com_position"].values, res["com_velocity"].values
     return [wm.elements_from_state(ri, vi) for ri, vi in zip(r, v, strict=True)]
@@ -111,7 +97,7 @@ def j2_cases(ctx: Context) -> list[CaseResult]:
     res = sim.run(orbits=orbits)
     el = _elements(res)
     t = res.time
-    mean_anomaly = np.unwrap([_mean_anomaly(e.true_anomaly, e.eccentricity) for e in el])
+    mean_anomaly = np.unwrap([mean_from_true(e.true_anomaly, e.eccentricity) for e in el])
     raan = np.unwrap([e.raan for e in el])
     argp = np.unwrap([e.arg_perigee for e in el])
     ref = secular_rates(
@@ -127,7 +113,7 @@ def j2_cases(ctx: Context) -> list[CaseResult]:
         CaseResult(
             name="env_j2_raan_rate",
             quantity="secular RAAN rate [rad/s]",
-            measured=_secular_fit(t, raan, mean_anomaly),
+            measured=fitted_secular_rate(t, raan, mean_anomaly),
             reference=ref[0],
             tolerance=J2_TOLERANCE,
             source=SOURCE_J2,
@@ -138,7 +124,7 @@ def j2_cases(ctx: Context) -> list[CaseResult]:
         CaseResult(
             name="env_j2_argp_rate",
             quantity="secular argument-of-perigee rate [rad/s]",
-            measured=_secular_fit(t, argp, mean_anomaly),
+            measured=fitted_secular_rate(t, argp, mean_anomaly),
             reference=ref[1],
             tolerance=J2_TOLERANCE,
             source=SOURCE_J2,

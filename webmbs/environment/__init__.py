@@ -12,7 +12,12 @@ default) and :class:`MsisAtmosphere` (NRLMSIS 2.x, ``pip install 'webmbs[environ
 """
 
 from webmbs.environment.atmosphere import ExponentialAtmosphere, MsisAtmosphere
-from webmbs.environment.gravity import JGM3_ZONALS, ZonalGravity, secular_rates
+from webmbs.environment.gravity import (
+    JGM3_ZONALS,
+    ZonalGravity,
+    fitted_secular_rate,
+    secular_rates,
+)
 from webmbs.environment.magnetic import DipoleField, IgrfField, UniformField
 from webmbs.environment.model import (
     BareTether,
@@ -42,6 +47,7 @@ __all__ = [
     "UniformField",
     "UniformPlasma",
     "ZonalGravity",
+    "fitted_secular_rate",
     "oml_closed_form",
     "oml_current",
     "secular_rates",

@@ -161,3 +161,24 @@ def _geometry(r: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         raise InputError("'r' must not contain the Earth's centre (got a position of norm 0 m)")
     r_hat = r / dist[:, None]
     return dist, r_hat[:, 2], r_hat
+
+
+def fitted_secular_rate(
+    t: np.ndarray, angle: np.ndarray, phase: np.ndarray, harmonics: int = 4
+) -> float:
+    """The secular rate [rad/s] of an osculating ``angle`` [rad] (unwrapped) sampled at
+    ``t`` [s]: the slope of a least-squares line fitted together with ``harmonics``
+    harmonics of ``phase`` [rad] (the mean anomaly), which take out the short-period terms
+    of order J2 that a plain line would keep (compare it with :func:`secular_rates`)."""
+    t = check.real_array("t", t, "s")
+    angle, phase = (check.real_array(n, x, "rad") for n, x in (("angle", angle), ("phase", phase)))
+    if not t.shape == angle.shape == phase.shape or t.ndim != 1 or len(t) < 2 * harmonics + 3:
+        raise InputError(
+            f"'t', 'angle' and 'phase' must be 1-D of one length, at least {2 * harmonics + 3} "
+            f"(got shapes {t.shape}, {angle.shape}, {phase.shape})"
+        )
+    cols = [np.ones_like(t), t - t.mean()]
+    for k in range(1, harmonics + 1):
+        cols += [np.cos(k * phase), np.sin(k * phase)]
+    coef, *_ = np.linalg.lstsq(np.column_stack(cols), angle, rcond=None)
+    return float(coef[1])
