@@ -205,3 +205,22 @@ def test_a_simulation_refuses_what_its_model_cannot_take(env, frame, names):
     system = _dumbbell(tether=wm.Tether(length=1 * km, axial_stiffness=1e4, mass_per_length=0))
     with pytest.raises(wm.InputError, match=names):
         wm.Simulation(system, frame=frame, environment=env)
+
+
+def test_robots_feel_the_harmonics_through_their_nodes():
+    """A web with a robot: the total zonal force is the whole mass's (nodes and robot) at
+    the centre of mass, to the harmonics' gradient across a 10 m web (3 x 10 m / 7e6 m)."""
+    from webmbs.bench.models import web_400
+    from webmbs.environment.gravity import ZonalGravity as Zonal
+
+    web = web_400(1)
+    env = Environment(gravity=ZonalGravity(j_max=2))
+    res = wm.Simulation(web, solver=web.solver("orbital"), environment=env).run(
+        duration=0.1 * web.spin_period
+    )
+    com = res["com_position"].values[-1]
+    total = web.network().total_mass
+    expected = total * Zonal(j_max=2).acceleration(com[None], wm.MU_EARTH, wm.R_EARTH)[0]
+    rotation = wm.Simulation(web).frame.axes_to_inertial(res.time[-1])
+    measured = rotation @ res["zonal_force_total"].values[-1]
+    assert np.linalg.norm(measured - expected) < 1e-5 * np.linalg.norm(expected)

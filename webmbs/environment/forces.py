@@ -28,6 +28,7 @@ from webmbs.environment.model import (
 from webmbs.environment.oml import lorentz_forces, oml_current
 from webmbs.errors import InputError
 from webmbs.model.network import PointMassNetwork
+from webmbs.model.robots import RobotPath
 from webmbs.orbits.constants import AU, EARTH, CentralBody
 from webmbs.orbits.eclipse import _shadow_core, sun_direction
 
@@ -168,6 +169,7 @@ class EnvironmentForces:
             [network.masses, np.zeros(network.n_anchors - network.n_nodes)]
         )
         self.body_masses = np.array([b.mass for b in network.bodies])
+        self.robot_paths = [RobotPath.of(robot, network) for robot in network.robots]
         self._drag_setup()
         self._srp_setup()
         self.chain = (
@@ -219,6 +221,7 @@ class EnvironmentForces:
         fixed = fixed_from_inertial(angle)
         if env.gravity is not None:
             self._zonal(out, r, r_body, masses)
+            self._robots_zonal(out, t, r)
         if env.drag is not None:
             self._drag(out, t, r, v, r_body, v_body, fixed)
         if env.electrodynamic is not None:
@@ -239,6 +242,20 @@ class EnvironmentForces:
             if len(r_body)
             else np.zeros((0, 3))
         )
+
+    def _robots_zonal(self, out: Forces, t: float, r: np.ndarray) -> None:
+        """Every robot's zonal weight at ``t`` [s], shared by its segment's two nodes as
+        (1 - xi, xi) (the robots' engine shares their point-mass weight so)."""
+        if not self.robot_paths:
+            return
+        grav, on = self.env.gravity, out.anchors["gravity"]
+        for path in self.robot_paths:
+            smp = path.sample(np.array([float(t)]))
+            a, b, xi = int(smp["node_a"][0]), int(smp["node_b"][0]), float(smp["xi"][0])
+            at = ((1.0 - xi) * r[a] + xi * r[b])[None]
+            weight = path.robot.mass * grav.acceleration(at, self.body.mu, self.body.radius)[0]
+            on[a] += (1.0 - xi) * weight
+            on[b] += xi * weight
 
     def _density(self, r: np.ndarray, t: float, fixed: np.ndarray) -> np.ndarray:
         return self.env.drag.atmosphere.density(
