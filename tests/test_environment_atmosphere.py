@@ -283,3 +283,12 @@ def test_msis_import_error_says_how_to_install(monkeypatch):
     monkeypatch.setattr(builtins, "__import__", no_pymsis)
     with pytest.raises(ImportError, match=r"pip install 'webmbs\[environment\]'"):
         MsisAtmosphere().density(_circle(400e3, 1), MOMENT)
+
+
+def test_msis_without_pymsis_says_how_to_install(monkeypatch):
+    """With pymsis missing, a density query raises ImportError naming the extra."""
+    import sys
+
+    monkeypatch.setitem(sys.modules, "pymsis", None)
+    with pytest.raises(ImportError, match=r"pip install 'webmbs\[environment\]'"):
+        MsisAtmosphere().density(np.array([[7e6, 0.0, 0.0]]), np.datetime64("2020-01-01"))
