@@ -172,3 +172,10 @@ def test_circular_area() -> None:
     assert circular_area(1e-3) == pytest.approx(math.pi * 0.25e-6)
     with pytest.raises(InputError, match=r"'diameter' must be > 0 \[m\] \(got -1.0\)"):
         circular_area(-1.0)
+
+
+def test_a_strength_whose_breaking_strain_underflows_is_refused():
+    """5e-324 Pa is > 0, but over 1e11 Pa its breaking strain rounds to 0 (found by the
+    property test of tests/test_properties.py)."""
+    with pytest.raises(InputError, match="'ultimate_strength' must give a breaking strain"):
+        Material("test", 970.0, 1e11, 5e-324, "made up")

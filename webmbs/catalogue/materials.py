@@ -58,6 +58,12 @@ class Material:
         density = check.positive("density", self.density, "kg/m^3")
         modulus = check.positive("youngs_modulus", self.youngs_modulus, "Pa")
         strength = check.positive("ultimate_strength", self.ultimate_strength, "Pa")
+        if not strength / modulus > 0.0:
+            # a strength so far below the modulus that the breaking strain underflows to 0
+            raise InputError(
+                f"'ultimate_strength' must give a breaking strain above 0 against "
+                f"'youngs_modulus' {modulus!r} [Pa] (got {strength!r}): check the units"
+            )
         if strength >= modulus:
             # A breaking strain above 100 % is not a tether fibre; usually a unit mix-up.
             raise InputError(
