@@ -9,7 +9,6 @@ from collections.abc import Callable
 from typing import Any
 
 import webmbs as wm
-from webmbs import engine
 from webmbs.environment import (
     BareTether,
     ChapmanIonosphere,
@@ -74,21 +73,14 @@ ENVIRONMENT_ROWS: tuple[tuple[str, str, Callable[[], Environment]], ...] = (
 
 
 def unperturbed_comparison(
-    case: Any, sim: wm.Simulation, duration: float, wall_s: float, repeat: int
+    case: Any, sim: wm.Simulation, wall_s: float, wall_of: Callable[[wm.Simulation], float]
 ) -> dict[str, Any]:
     """The environment keys of ``case``'s row: the same model without its environment,
-    best of ``repeat`` runs over ``duration`` [s], against the row's ``wall_s`` [s]."""
+    timed by ``wall_of`` (the runner's best of its repeats) [s], against the row's
+    ``wall_s`` [s]."""
     if case.environment is None:
         return dict.fromkeys(ENVIRONMENT_KEYS)
-    plain = wm.Simulation(sim.model, frame=case.frame)
-    best = float("inf")
-    for _ in range(repeat):
-        built = engine.build(
-            plain.network, plain.engine_frame, thread_law=plain.solver.engine_thread_law
-        )
-        traj = engine.integrate(built, plain.solver, duration)
-        built.release()
-        best = min(best, traj.wall_time)
+    best = wall_of(wm.Simulation(sim.model, frame=case.frame))
     return {
         "environment_parts": list(sim.environment.parts),
         "unperturbed_wall_s": best,

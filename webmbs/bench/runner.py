@@ -380,7 +380,11 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
         period = sim.orbit_period if spin_period is None else spin_period
         out.update(equal_accuracy(sim, case.accuracy_window * period, out["wall_per_orbit_s"]))
     out["threads"] = sim.solver.threads
-    out.update(unperturbed_comparison(case, sim, duration, traj.wall_time, repeat))
+    out.update(
+        unperturbed_comparison(
+            case, sim, traj.wall_time, lambda p: _best_run(case, p, duration, repeat)[1].wall_time
+        )
+    )
     out.update(dict.fromkeys(THREAD_KEYS))
     if case.compare_threads:
         out.update(thread_comparison(case, sim, duration, traj, repeat))

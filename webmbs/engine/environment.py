@@ -29,7 +29,6 @@ import numpy as np
 from webmbs.engine._exudyn import exu, items
 from webmbs.engine.drives import anchor_kinematics, current_masses
 from webmbs.engine.frame_terms import frame_triplets
-from webmbs.orbits.frames import OrbitalFrame
 
 _OUT = exu.OutputVariableType
 
@@ -63,12 +62,6 @@ class EnvironmentLoads:
         built = self.built
         frame = built.frame
         q, qd = anchor_kinematics(built, built.network)
-        if isinstance(frame, OrbitalFrame):  # the common case, without to_inertial's copies
-            rot = frame.axes_to_inertial(t)
-            x = q + np.array([frame.radius, 0.0, 0.0])
-            n = frame.mean_motion
-            rate = qd + n * np.column_stack([-x[:, 1], x[:, 0], np.zeros(len(x))])
-            return (x @ rot.T, rate @ rot.T, *self._bodies(t))
         times = np.array([float(t)])
         r, v = frame.to_inertial(times, q[None], qd[None])
         return (r[0], v[0], *self._bodies(t))

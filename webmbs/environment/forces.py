@@ -16,8 +16,10 @@ from typing import Any
 
 import numpy as np
 
+from webmbs.environment.atmosphere import MsisAtmosphere, msis_moment
 from webmbs.environment.drag import compact_kernel, segment_kernel, spread_kernel, wind_kernel
 from webmbs.environment.earth import earth_angle, fixed_from_inertial, moment_at, sidereal_angle
+from webmbs.environment.magnetic import IgrfField, dipole_of, igrf_moment
 from webmbs.environment.model import (
     UPDATE_FRACTION,
     BareTether,
@@ -25,12 +27,12 @@ from webmbs.environment.model import (
     Environment,
     wire_diameter,
 )
-from webmbs.environment.oml import lorentz_forces, oml_current
+from webmbs.environment.oml import cross, lorentz_forces, oml_current
 from webmbs.errors import InputError
 from webmbs.model.network import PointMassNetwork
 from webmbs.model.robots import RobotPath
 from webmbs.orbits.constants import AU, EARTH, CentralBody
-from webmbs.orbits.eclipse import _shadow_core, sun_direction
+from webmbs.orbits.eclipse import JD_J2000, _shadow_core, julian_date, sun_direction
 
 #: the parts' names in the result series, in order
 PART_NAMES = {
@@ -78,9 +80,6 @@ def _named(network: PointMassNetwork, areas: Any, what: str) -> tuple[np.ndarray
 
 def _check_epoch(environment: Environment) -> None:
     """Refuse an epoch outside the range of the run's NRLMSIS or IGRF model."""
-    from webmbs.environment.atmosphere import MsisAtmosphere, msis_moment
-    from webmbs.environment.magnetic import IgrfField, igrf_moment
-
     checks = []
     if environment.drag is not None and isinstance(environment.drag.atmosphere, MsisAtmosphere):
         checks.append(("NRLMSIS", msis_moment))
@@ -293,7 +292,7 @@ class EnvironmentForces:
         model = edt.field
         local = points @ fixed.T
         moment = moment_at(self.env.epoch, t)
-        if not hasattr(model, "max_degree"):  # a dipole: exact at every step
+        if not isinstance(model, IgrfField):  # a dipole or uniform field: exact every step
             return model.field(local) @ fixed
         held = self._held
         if (
@@ -301,8 +300,6 @@ class EnvironmentForces:
             or not 0.0 <= t - held[0] < edt.field_refresh
             or (held[2].shape != local.shape)
         ):
-            from webmbs.environment.magnetic import dipole_of
-
             dipole = dipole_of(model, moment)
             self._held = held = (t, dipole, model.field(local, moment) - dipole.field(local))
         return (held[1].field(local) + held[2]) @ fixed
@@ -362,20 +359,9 @@ class EnvironmentForces:
             out.bodies["solar_pressure"] = np.zeros((0, 3))
 
 
-def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise a x b of (n, 3) arrays (np.cross costs about 15 us a call in the loop)."""
-    out = np.empty_like(a)
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
-
-
 def sun_distance(moment: Any) -> float:
     """The Earth-Sun distance [m] (Astronomical Almanac, low-precision formulas for the
     Sun: R = 1.00014 - 0.01671 cos g - 0.00014 cos 2g AU)."""
-    from webmbs.orbits.eclipse import JD_J2000, julian_date
-
     g = np.radians((357.528 + 0.9856003 * (julian_date(moment) - JD_J2000)) % 360.0)
     return float((1.00014 - 0.01671 * np.cos(g) - 0.00014 * np.cos(2.0 * g)) * AU)
 

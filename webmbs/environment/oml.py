@@ -209,11 +209,16 @@ def lorentz_forces(current: np.ndarray, chord: np.ndarray, b: np.ndarray) -> np.
             "'current', 'chord' and 'b' must have shapes (k,), (k, 3) and (k, 3) "
             f"(got {i.shape}, {c.shape} and {field.shape})"
         )
-    cross = np.empty_like(c)
-    cross[:, 0] = c[:, 1] * field[:, 2] - c[:, 2] * field[:, 1]
-    cross[:, 1] = c[:, 2] * field[:, 0] - c[:, 0] * field[:, 2]
-    cross[:, 2] = c[:, 0] * field[:, 1] - c[:, 1] * field[:, 0]
-    return i[:, None] * cross
+    return i[:, None] * cross(c, field)
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise a x b of float (n, 3) arrays (np.cross costs about 15 us a call)."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
 
 
 # ---------------------------------------------------------------------------------------------

@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from webmbs.environment.forces import PART_NAMES, EnvironmentForces
+from webmbs.results.outputs import anchor_states
 
 Entry = tuple[np.ndarray, str, str, tuple[str, ...]]
 
@@ -21,19 +22,6 @@ _WHAT = {
     "electrodynamic": "the electrodynamic tether's Lorentz force",
     "solar_pressure": "solar radiation pressure",
 }
-
-
-def anchor_states(network: Any, r: np.ndarray, v: np.ndarray, bodies: dict) -> tuple:
-    """Inertial anchor positions and velocities (nt, n_anchors, 3) from the nodes' (nt, n, 3)
-    and the bodies' inertial samples (attachment points at their bodies' poses)."""
-    if not len(network.attachment_body):
-        return r, v
-    b = np.asarray(network.attachment_body)
-    rot = bodies["rotation"][:, b]  # (nt, k, 3, 3)
-    arm = (rot @ np.asarray(network.attachments)[None, :, :, None])[..., 0]
-    r_att = bodies["position"][:, b] + arm
-    v_att = bodies["velocity"][:, b] + np.cross(bodies["angular_velocity"][:, b], arm)
-    return np.concatenate([r, r_att], axis=1), np.concatenate([v, v_att], axis=1)
 
 
 def environment_outputs(
