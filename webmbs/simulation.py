@@ -28,6 +28,8 @@ from webmbs.accuracy import (
     drift,
     energy_scale,
 )
+from webmbs.contact.model import Contact, check_contact_step, contact_solver
+from webmbs.contact.series import contact_outputs
 from webmbs.engine.callbacks import CallbackError
 from webmbs.engine.checks import CHECK_STEPS, CHECK_STEPS_MOVING_MASS, Breaker, Monitor
 from webmbs.environment.forces import environment_forces
@@ -85,6 +87,10 @@ class Simulation:
             electrodynamic tether, solar pressure), held over every step; their forces are
             in the results (``zonal_force_total``, ``environment_force``, ...). None (the
             default) or an empty environment: the run of the point-mass Earth, bit for bit.
+        contact: nodes as spheres against rigid bodies' triangle meshes
+            (:class:`webmbs.contact.Contact`; frames ``"orbital"`` and ``"hill"``, RK44, the
+            default step made to resolve a bounce); its forces are in the results
+            (``contact_force``, ``contact_count``, ...). None (the default): no contact.
     """
 
     def __init__(
@@ -95,6 +101,7 @@ class Simulation:
         samples_per_orbit: int = 200,
         break_overloaded: bool = True,
         environment: Environment | None = None,
+        contact: Contact | None = None,
     ) -> None:
         self.break_overloaded = v.flag("break_overloaded", break_overloaded)
         v.one_of("frame", frame, FRAME_NAMES)
@@ -115,7 +122,7 @@ class Simulation:
             )
         self.model = model
         self.network = model.network()
-        r_c, v_c = self._com_state()
+        r_c, v_c = self._frame_state()
         if frame == "inertial":
             self.frame: InertialFrame | OrbitalFrame = InertialFrame(mu=self.network.mu)
         else:
@@ -137,6 +144,31 @@ class Simulation:
             )
         self.environment = environment
         self.environment_forces = environment_forces(environment, self.network, model, frame)
+        self.contact = self._check_contact(contact, frame, solver is None)
+
+    def _check_contact(self, contact: Any, frame: str, default_solver: bool) -> Contact | None:
+        """``contact`` checked against the model and frame; the default solver made fit
+        for it (:func:`webmbs.contact.model.contact_solver`)."""
+        if contact is None:
+            return None
+        if not isinstance(contact, Contact):
+            raise InputError(f"'contact' must be a Contact or None (got {type(contact).__name__})")
+        if frame == "inertial":
+            raise InputError(
+                "contact needs coordinates near the bodies: frame 'orbital' or 'hill' (got "
+                "'inertial', whose coordinates are the orbit's radius)"
+            )
+        omega = contact.frequency(self.network)
+        if default_solver:
+            self.solver = contact_solver(self.solver, omega)
+        check_contact_step(self.solver, omega)
+        return contact
+
+    @property
+    def acceleration(self) -> np.ndarray | None:
+        """The environment's uniform acceleration field [m/s^2], or None."""
+        field = None if self.environment is None else self.environment.acceleration
+        return None if field is None else np.array(field.vector)
 
     @property
     def engine_frame(self) -> InertialFrame | OrbitalFrame | CoRotatingFrame:
@@ -147,6 +179,13 @@ class Simulation:
         if rate is None:
             return self.frame
         return CoRotatingFrame.about(self.frame, np.array(self.solver.co_rotation_axis), rate)
+
+    def _frame_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """The inertial state whose orbital frame the run uses: the model's
+        ``frame_state()`` if it has one (a :class:`~webmbs.contact.scene.Scene`: its
+        orbit's point), else the centre of mass's."""
+        state = getattr(self.model, "frame_state", None)
+        return self._com_state() if state is None else state()
 
     def _com_state(self) -> tuple[np.ndarray, np.ndarray]:
         net = self.network
@@ -206,6 +245,8 @@ class Simulation:
             self.engine_frame,
             thread_law=self.solver.engine_thread_law,
             environment=self.environment_forces,
+            contact=self.contact,
+            acceleration=self.acceleration,
         )
         monitor = self._monitor(built, warnings)
         user_stop = None if stop_when is None else _UserStop(monitor, stop_when)
@@ -238,6 +279,8 @@ class Simulation:
         and collect the warnings of a marginal one, and of events past the run's end."""
         found = check_step(self.solver, self.time_scales)
         found += check_robot_speeds(self.solver, self.network)
+        if self.contact is not None:
+            found += check_contact_step(self.solver, self.contact.frequency(self.network))
         for cut in self.network.cuts:
             if cut.time is not None and cut.time > duration:
                 found.append(
@@ -266,7 +309,9 @@ class Simulation:
         net = self.network
         if self.frame.name == "hill" or net.torques or net.drives or net.robots:
             return None
-        if self.environment_forces is not None:  # forced: drag, EDT and SRP do work
+        if self.environment_forces is not None or self.acceleration is not None:
+            return None  # forced: drag, EDT, SRP and a uniform field do work
+        if self.contact is not None:  # the contact springs' energy is not in the sum
             return None
         if traj.cut_times or len(traj.time) < 3 or traj.status != "complete":
             return None
@@ -438,6 +483,8 @@ class Simulation:
             body_masses=traj.body_masses,
         )
         entries = {**entries, "com_offset": self._com_offset(traj.time, entries)}
+        if traj.contact_forces is not None:
+            entries = {**entries, **contact_outputs(traj, self.network)}
         if self.environment_forces is not None:
             bodies = self.frame.bodies_to_inertial(traj.time, traj.bodies)
             entries = {
@@ -470,10 +517,25 @@ class Simulation:
             "cut_times_s": dict(traj.cut_times),
             "diverged": traj.diverged,
             "environment": None if self.environment is None else jsonable(self.environment),
+            "contact": None if self.contact is None else _contact_summary(self.contact),
         }
         if not math.isfinite(traj.wall_time):
             metadata["wall_time_s"] = None
         return metadata
+
+
+def _contact_summary(contact: Contact) -> dict[str, Any]:
+    """What the metadata record of a contact: its law and its meshes' sizes."""
+    return {
+        "radius_m": contact.radius,
+        "stiffness_n_per_m": contact.stiffness,
+        "damping_n_s_per_m": contact.damping,
+        "friction": contact.friction,
+        "friction_zone_m_per_s": contact.friction_zone,
+        "nodes": None if contact.nodes is None else list(contact.nodes),
+        "shapes": {name: len(mesh.faces) for name, mesh in contact.shapes},
+        "fixed": [len(mesh.faces) for mesh in contact.fixed],
+    }
 
 
 class _UserStop:

@@ -14,7 +14,9 @@ item numbers, and so the results to the last bit):
   goes in after the first Assemble (:mod:`webmbs.engine.tension_law`);
 * length drives (:mod:`webmbs.engine.drives`) and crawling robots
   (:mod:`webmbs.engine.robots`), whose pre-step hooks run once per step;
-* the environment's held loads (:mod:`webmbs.engine.environment`), when there is one.
+* the environment's held loads (:mod:`webmbs.engine.environment`), when there is one;
+* a uniform acceleration field (:func:`webmbs.engine.gravity.add_uniform_field`) and
+  contact (:mod:`webmbs.engine.contact`), when given.
 """
 
 from __future__ import annotations
@@ -26,9 +28,10 @@ import numpy as np
 
 from webmbs.engine._exudyn import exu, items
 from webmbs.engine.bodies import add_rigid_bodies
+from webmbs.engine.contact import ContactRuntime, add_contact, index_contact
 from webmbs.engine.environment import EnvironmentLoads
 from webmbs.engine.frame_terms import add_frame_terms
-from webmbs.engine.gravity import add_gravity, co_rotation_hook
+from webmbs.engine.gravity import add_gravity, add_uniform_field, co_rotation_hook
 from webmbs.engine.motors import add_torques
 from webmbs.engine.tension_law import (
     THREAD_LAWS,
@@ -72,6 +75,7 @@ class BuiltSystem:
     step_size: float = 0.0  # the integrator's step [s], set before the run
     robots: list[Any] = field(default_factory=list)  # engine.robots.RobotRuntime per robot
     active_set: Any = None  # engine.tension_law.ActiveSetThreads, with thread_law="active_set"
+    contact: ContactRuntime | None = None  # GeneralContact and where to read its forces
 
     def release(self) -> None:
         """Free the Exudyn system once its run has been read back.
@@ -91,6 +95,7 @@ class BuiltSystem:
         self.keep_alive.clear()
         self.pre_step_hooks.clear()
         self.active_set = None
+        self.contact = None
         self.robots = []
         self.drives = []
         self.mbs = None
@@ -104,6 +109,8 @@ def build(
     tension_only: bool = True,
     thread_law: str = "symbolic",
     environment: Any = None,
+    contact: Any = None,
+    acceleration: np.ndarray | None = None,
 ) -> BuiltSystem:
     """Build and assemble the Exudyn system of ``network`` in ``frame``.
 
@@ -120,13 +127,18 @@ def build(
         environment: an :class:`~webmbs.environment.forces.EnvironmentForces`, whose
             forces are held over every step (:mod:`webmbs.engine.environment`); None for
             none.
+        contact: a :class:`~webmbs.contact.Contact` (nodes as spheres against meshes,
+            :mod:`webmbs.engine.contact`); None for none.
+        acceleration: a uniform acceleration field in the engine's axes [m/s^2] on every
+            node and body (a drop tower's gravity); None for none.
 
     Returns:
         The assembled system, with its pre-step hooks and active set.
 
     Raises:
         ValueError: an unknown ``thread_law``.
-        InputError: rigid bodies or length drives in co-rotating coordinates.
+        InputError: rigid bodies or length drives in co-rotating coordinates; contact or
+            a uniform field in co-rotating coordinates, or a uniform field with robots.
     """
     if thread_law not in THREAD_LAWS:
         raise ValueError(f"thread_law must be 'symbolic' or 'active_set' (got {thread_law!r})")
@@ -139,14 +151,20 @@ def build(
             f"{len(network.bodies)} rigid bodies and {len(network.drives)} length drives); "
             "run this model without co-rotation"
         )
+    _check_extras(network, frame, contact, acceleration)
     built, grounds = _add_structure(network, frame)
     add_torques(built.mbs, network, built.body_objects, built.body_nodes, built)
     _add_threads(built)
     runtimes = [drive_engine.add_drive(built, network, drive) for drive in network.drives]
     built.robots = robot_engine.add_robots(built, network)
     loads = None if environment is None else EnvironmentLoads(built, environment)
+    if acceleration is not None:
+        add_uniform_field(built, np.asarray(acceleration, dtype=float))
+    if contact is not None:
+        built.contact = add_contact(built, contact)
     built.mbs.Assemble()
     _install_laws(built, runtimes, tension_only, thread_law)
+    index_contact(built)
     if runtimes:
         built.pre_step_hooks.append(drive_engine.drive_hook(built, network))
     if isinstance(frame, CoRotatingFrame):
@@ -156,6 +174,20 @@ def build(
     if loads is not None:
         built.pre_step_hooks.append(loads.hook)
     return built
+
+
+def _check_extras(network: PointMassNetwork, frame: Any, contact: Any, acceleration: Any) -> None:
+    """Refuse contact and a uniform field where the engine cannot build them."""
+    if isinstance(frame, CoRotatingFrame) and (contact is not None or acceleration is not None):
+        raise InputError(
+            "contact and a uniform acceleration field need fixed axes: run this model "
+            "without co-rotation (got solver.co_rotation_rate set)"
+        )
+    if acceleration is not None and network.robots:
+        raise InputError(
+            f"a uniform acceleration field does not act on robots (got {len(network.robots)} "
+            "robots); run the robots without it"
+        )
 
 
 def _add_structure(

@@ -116,3 +116,15 @@ def co_rotation_hook(built: Any, frame: CoRotatingFrame, grounds: list[int]):
         mbs.SetObjectParameter(far, "referencePosition", co_rotating_far_source(frame, centre)[0])
 
     return hook
+
+
+def add_uniform_field(built: Any, acceleration: np.ndarray) -> None:
+    """A uniform ``acceleration`` [m/s^2], constant in the engine's axes, on every node
+    and rigid body of ``built``: a ``LoadMassProportional`` on each one's mass marker (C++;
+    it follows the node masses that length drives change)."""
+    mbs = built.mbs
+    for obj in [*built.mass_objects, *built.body_objects]:
+        marker = mbs.AddMarker(items.MarkerBodyMass(bodyNumber=obj))
+        mbs.AddLoad(
+            items.LoadMassProportional(markerNumber=marker, loadVector=acceleration.tolist())
+        )

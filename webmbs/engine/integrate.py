@@ -14,7 +14,7 @@ import io
 import itertools
 import time as _time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -70,6 +70,9 @@ class Trajectory:
         failure: the :class:`~webmbs.engine.callbacks.CallbackError` that stopped the
             run (a user law raised or returned NaN), or None.
         interrupted: True if a KeyboardInterrupt (Ctrl-C, or SIGTERM made one) stopped it.
+        contact_forces: with contact, the contact force on every node at every sample,
+            in the frame's axes [N], (nt, n, 3); None without.
+        contact_body_forces: and on every rigid body's centre of mass [N], (nt, b, 3).
     """
 
     time: np.ndarray
@@ -91,6 +94,8 @@ class Trajectory:
     sample_switches: np.ndarray | None = None
     failure: BaseException | None = None
     interrupted: bool = False
+    contact_forces: np.ndarray | None = None
+    contact_body_forces: np.ndarray | None = None
 
     @classmethod
     def of_run(cls, run: RunState, engine: Any, steps: int) -> Trajectory:
@@ -382,6 +387,20 @@ def _start(
     return run
 
 
+def _attach_contact(run: RunState, engine: Any) -> None:
+    """Give the contact the initialised solver (a sample's forces are evaluated with it)
+    and read the first sample's contact forces again, now that they can be."""
+    runtime = run.built.contact
+    if runtime is None:
+        return
+    runtime.solver = engine
+    first = run.recorder.samples[0]
+    forces = runtime.forces(run.built.mbs, len(run.built.nodes))
+    run.recorder.samples[0] = replace(first, contact=forces)
+    if run.last_good is first:
+        run.last_good = run.recorder.samples[0]
+
+
 def _run(
     engine: Any, run: RunState, settings: Any, n_steps: int, per_chunk: int, h: float, in_step: bool
 ) -> int:
@@ -391,6 +410,7 @@ def _run(
     log = io.StringIO()
     with contextlib.redirect_stdout(log):
         engine.InitializeSolver(mbs, settings)
+        _attach_contact(run, engine)
         try:
             if in_step:
                 steps = _implicit_loop(engine, run, settings, n_steps, h)

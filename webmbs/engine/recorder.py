@@ -24,7 +24,8 @@ class Sample:
     """One state read from Exudyn: node positions [m] and velocities [m/s] in the
     simulation frame's coordinates (n, 3); rigid bodies' ``BODY_KEYS`` (b, 3) or (b, 3, 3);
     motors' ``torque`` [N m] and ``stator_rate`` [rad/s] (k,); drives' samples by name;
-    node and body masses [kg] (with drives)."""
+    node and body masses [kg] (with drives); the contact forces on every node (n, 3) and
+    body (b, 3) in the engine's axes [N] (with contact)."""
 
     time: float
     positions: np.ndarray
@@ -33,6 +34,7 @@ class Sample:
     torques: dict[str, np.ndarray]
     drives: dict[str, Any]
     masses: tuple[np.ndarray, np.ndarray] | None
+    contact: tuple[np.ndarray, np.ndarray] | None = None
 
     @property
     def finite(self) -> bool:
@@ -85,8 +87,9 @@ def read_sample(built: BuiltSystem, t: float) -> Sample:
     p, v = built.reference + q[built.ode2_index], qd[built.ode2_index]
     if isinstance(built.frame, CoRotatingFrame):  # the simulation's frame, never the engine's
         p, v = built.frame.to_base(t, p, v)
+    contact = None if built.contact is None else built.contact.forces(mbs, len(built.nodes))
     return Sample(
-        float(t), p, v, _bodies(mbs, built.body_nodes), _torques(built, t), drives, masses
+        float(t), p, v, _bodies(mbs, built.body_nodes), _torques(built, t), drives, masses, contact
     )
 
 
@@ -136,4 +139,6 @@ class Recorder:
             "body_masses": np.array([x.masses[1] for x in s]) if s[0].masses else None,
             "sample_wall_times": np.array(self.walls),
             "sample_switches": np.array(self.switches) if self.built.active_set else None,
+            "contact_forces": np.array([x.contact[0] for x in s]) if s[0].contact else None,
+            "contact_body_forces": np.array([x.contact[1] for x in s]) if s[0].contact else None,
         }

@@ -26,6 +26,7 @@ from webmbs.environment.model import (
     Electrodynamic,
     Environment,
     SolarPressure,
+    UniformAcceleration,
 )
 from webmbs.environment.oml import oml_closed_form, oml_current, short_circuit_current
 from webmbs.environment.plasma import ChapmanIonosphere, PlasmaFunction, UniformPlasma
@@ -44,6 +45,7 @@ __all__ = [
     "MsisAtmosphere",
     "PlasmaFunction",
     "SolarPressure",
+    "UniformAcceleration",
     "UniformField",
     "UniformPlasma",
     "ZonalGravity",

@@ -381,7 +381,7 @@ def environment_forces(
         raise InputError(
             f"'environment' must be an Environment or None (got {type(environment).__name__})"
         )
-    if environment.empty:
+    if not environment.parts:  # nothing held (a uniform field goes to the engine as is)
         return None
     if frame == "hill" and environment.gravity is not None:
         raise InputError(

@@ -235,6 +235,24 @@ class SolarPressure:
 
 
 @dataclass(frozen=True)
+class UniformAcceleration:
+    """A uniform acceleration field, constant in the simulation frame's axes: the gravity
+    of a drop tower or a parabolic flight's residual, or the apparent field of a chaser
+    that thrusts. It acts on every node and rigid body in C++ (``LoadMassProportional``),
+    not held like the other parts; not in co-rotating coordinates, not on robots.
+
+    Args:
+        vector: the acceleration (x, y, z) in the frame's axes [m/s^2], finite.
+    """
+
+    vector: tuple[float, float, float]
+
+    def __post_init__(self) -> None:
+        value = check.vector3("vector", self.vector, "m/s^2")
+        object.__setattr__(self, "vector", tuple(float(x) for x in value))
+
+
+@dataclass(frozen=True)
 class Environment:
     """The perturbations of a run beyond the point-mass Earth; each part optional.
 
@@ -244,6 +262,8 @@ class Environment:
         drag: atmospheric drag.
         electrodynamic: the Lorentz force on a conducting tether.
         solar_pressure: solar radiation pressure.
+        acceleration: a uniform acceleration field in the frame's axes (a ground or
+            parabolic-flight test).
         epoch: the date and time (UTC) of the run's t = 0.
         update_interval: the forces are evaluated at the first step start at least this
             long after the last evaluation [s], at the middle of that interval (the state
@@ -259,6 +279,7 @@ class Environment:
     drag: Drag | None = None
     electrodynamic: Electrodynamic | None = None
     solar_pressure: SolarPressure | None = None
+    acceleration: UniformAcceleration | None = None
     epoch: datetime = DEFAULT_EPOCH
     update_interval: float | None = None
 
@@ -268,6 +289,7 @@ class Environment:
             ("drag", Drag),
             ("electrodynamic", Electrodynamic),
             ("solar_pressure", SolarPressure),
+            ("acceleration", UniformAcceleration),
         ):
             value = getattr(self, name)
             if value is not None:
@@ -279,14 +301,14 @@ class Environment:
 
     @property
     def parts(self) -> tuple[str, ...]:
-        """The names of the parts that are on."""
+        """The names of the held parts that are on (all but ``acceleration``)."""
         names = ("gravity", "drag", "electrodynamic", "solar_pressure")
         return tuple(n for n in names if getattr(self, n) is not None)
 
     @property
     def empty(self) -> bool:
         """True when no part is on (the run is then exactly the unperturbed one)."""
-        return not self.parts
+        return not self.parts and self.acceleration is None
 
 
 def wire_diameter(area: float) -> float:
