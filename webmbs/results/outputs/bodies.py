@@ -57,7 +57,8 @@ def body_energy_and_momentum(
 
 
 def body_outputs(run: Run) -> dict[str, Entry]:
-    """Position, velocity, angular velocity, spin rate and spin momentum of every body."""
+    """Position, velocity, angular velocity, rotation, spin rate and spin momentum of every
+    body."""
     if not run.network.bodies:
         return {}
     bodies = run.bodies
@@ -71,6 +72,12 @@ def body_outputs(run: Run) -> dict[str, Entry]:
             "rad/s",
             "rigid-body angular velocities, inertial axes",
             vector,
+        ),
+        "body_rotation": (
+            bodies["rotation"],
+            "-",
+            "rigid-body rotation matrices, body axes to inertial axes",
+            ("time", "body", "row", "column"),
         ),
         "body_spin_rate": (
             np.einsum("tbk,tbk->tb", bodies["angular_velocity"], spin_axis),
