@@ -3,7 +3,8 @@
 Everything runs in Exudyn's C++ core (the search tree, the penalty law, friction); the
 time loop has no Python per contact or per node. A sphere sits on every touching node's
 position marker; every body with a mesh gets a rigid-body marker and its triangles in body
-axes; fixed meshes hang on one ground object. Each side gets ``2 k`` and ``d / 2``, so the
+axes; fixed meshes hang on one ground object (added first: Exudyn takes static triangles
+only before any others). Each side gets ``2 k`` and ``d / 2``, so the
 pair's series stiffness and parallel damping are the record's (:mod:`webmbs.contact.model`).
 
 At a sample the contact forces are those of the sampled state: the solver's right-hand
@@ -68,6 +69,7 @@ def add_contact(built: Any, spec: Any) -> ContactRuntime:
     mbs, network = built.mbs, built.network
     gc = mbs.AddGeneralContact()
     gc.computeContactForces = True
+    gc.sphereSphereContact = False  # nodes do not touch each other (a folded net overlaps)
     gc.SetFrictionPairings(np.array([[spec.friction]]))
     gc.SetFrictionProportionalZone(spec.friction_zone)
     nodes = spec.contact_nodes(network)
@@ -80,16 +82,16 @@ def add_contact(built: Any, spec: Any) -> ContactRuntime:
             contactDamping=d_side,
             frictionMaterialIndex=0,
         )
-    for b, body in enumerate(network.bodies):
-        mesh = spec.shape_of(body.name)
-        if mesh is not None:
-            marker = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=built.body_objects[b]))
-            _add_triangles(gc, marker, mesh, k_side, d_side, static=False)
     if spec.fixed:
         ground = mbs.AddObject(items.ObjectGround(visualization=items.VObjectGround(show=False)))
         marker = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=ground))
         for mesh in spec.fixed:
             _add_triangles(gc, marker, mesh, k_side, d_side, static=True)
+    for b, body in enumerate(network.bodies):
+        mesh = spec.shape_of(body.name)
+        if mesh is not None:
+            marker = mbs.AddMarker(items.MarkerBodyRigid(bodyNumber=built.body_objects[b]))
+            _add_triangles(gc, marker, mesh, k_side, d_side, static=False)
     per_axis = min(
         MAX_CELLS_PER_AXIS, max(1, math.ceil((CELLS_PER_SPHERE * len(nodes)) ** (1 / 3)))
     )
