@@ -525,7 +525,16 @@ class Simulation:
 
 
 def _contact_summary(contact: Contact) -> dict[str, Any]:
-    """What the metadata record of a contact: its law and its meshes' sizes."""
+    """What the metadata record of a contact: its law, its meshes' sizes (``shapes``: faces
+    by body name, ``fixed``: faces of each fixed mesh) and the meshes themselves, so that
+    the exports draw them from a results file alone: ``meshes`` by body name and
+    ``fixed_meshes`` in order, each ``{"name", "vertices" [m] (v, 3), "faces" (f, 3)}``
+    (body axes about the centre of mass; for a fixed mesh the simulation frame's
+    coordinates)."""
+
+    def geometry(mesh: Any) -> dict[str, Any]:
+        return {"name": mesh.name, "vertices": mesh.vertices.tolist(), "faces": mesh.faces.tolist()}
+
     return {
         "radius_m": contact.radius,
         "stiffness_n_per_m": contact.stiffness,
@@ -535,6 +544,8 @@ def _contact_summary(contact: Contact) -> dict[str, Any]:
         "nodes": None if contact.nodes is None else list(contact.nodes),
         "shapes": {name: len(mesh.faces) for name, mesh in contact.shapes},
         "fixed": [len(mesh.faces) for mesh in contact.fixed],
+        "meshes": {name: geometry(mesh) for name, mesh in contact.shapes},
+        "fixed_meshes": [geometry(mesh) for mesh in contact.fixed],
     }
 
 

@@ -3,9 +3,10 @@
 
 - :func:`write_pvd` (:mod:`.vtk`): a ParaView time series, ``.pvd`` + one ``.vtu`` per
   frame (meshio), nodes, threads as lines and bodies as vertex cells, with tension, strain,
-  speed and mass arrays;
+  speed and mass arrays, and a contact run's meshes as triangle cells;
 - :func:`write_geometry` (:mod:`.geometry`): GLB or PLY of one frame (trimesh): threads as
-  tubes (and, in GLB, as a line path), nodes as spheres, rigid bodies as boxes;
+  tubes (and, in GLB, as a line path), nodes as spheres, rigid bodies as boxes, or as their
+  contact meshes (:mod:`.meshes`), with the fixed contact meshes;
 - :func:`write_snapshot` (:mod:`.snapshot`): a headless PNG of one frame (matplotlib 3-D;
   trimesh's own renderer needs OpenGL);
 - :func:`write_animation` (:mod:`.animation`): a GIF of a run (matplotlib's PillowWriter).
@@ -26,6 +27,9 @@ _WHERE = {
     "write_pvd": "vtk",
     "read_pvd": "vtk",
     "frame_mesh": "vtk",
+    "contact_meshes": "meshes",
+    "PlacedMesh": "meshes",
+    "frame_pose": "meshes",
     "scene_at": "geometry",
     "write_geometry": "geometry",
     "write_snapshot": "snapshot",

@@ -1,20 +1,25 @@
 """Geometry of one frame of a run as trimesh objects, saved as GLB or PLY.
 
-:func:`scene_at` gives a :class:`trimesh.Scene` with four geometries:
+:func:`scene_at` gives a :class:`trimesh.Scene` with these geometries:
 
 - ``threads``: one open tube per segment (``sides`` vertices around each end, so
   ``2 sides`` vertices and ``2 sides`` triangles per segment, in segment order), coloured by
   tension (viridis, zero to the frame's peak);
 - ``nodes``: one icosphere per node (42 vertices each, in node order), its radius growing
   with the cube root of the node's mass;
-- ``bodies``: one box per rigid body (8 vertices each), if there are any;
+- ``bodies``: one box per rigid body without a contact mesh (8 vertices each), if there
+  are any;
+- ``body_NAME``: the contact mesh of body ``NAME`` at its pose (its own vertices and
+  triangles, in order; :func:`webmbs.exports.meshes.contact_meshes`), for every body that
+  has one, and ``fixed_I``: the I-th fixed contact mesh, where the simulation frame puts it;
 - ``thread_lines``: a :class:`trimesh.path.Path3D` with one line per segment whose vertices
   are the anchors (GLB only: PLY holds one triangle mesh).
 
 :func:`write_geometry` writes the scene as ``.glb`` or, concatenated into one mesh in the
-order threads, nodes, bodies, as ``.ply``. Sizes default to fractions of the frame's extent
-(the largest side of the anchors' bounding box [m]) so every model is visible; positions in
-``"relative"`` (centre of mass, LVLH axes) or ``"inertial"`` coordinates [m].
+order threads, nodes, bodies, contact meshes, as ``.ply``. Sizes default to fractions of
+the frame's extent (the largest side of the anchors' bounding box [m]) so every model is
+visible; positions in ``"relative"`` (centre of mass, LVLH axes) or ``"inertial"``
+coordinates [m].
 
 Precision. GLB vertices and trimesh's PLY vertices are float32, whose spacing is 0.5 m at the
 7e6 m of Earth-centred coordinates: a 20 m web would be drawn 0.25 m off, its threads
@@ -37,12 +42,15 @@ from trimesh.path.entities import Line
 
 from webmbs import validators as v
 from webmbs.errors import InputError
+from webmbs.exports.meshes import FIXED, PlacedMesh, contact_meshes
 from webmbs.exports.topology import Topology, frame_indices, frame_points
 from webmbs.results.files import atomic_write, make_folder
 from webmbs.results.series import Results
 
 ICOSPHERE_VERTICES = 42  # trimesh.creation.icosphere(subdivisions=1)
 BOX_VERTICES = 8
+BODY_COLOUR = (230, 140, 40, 255)
+FIXED_COLOUR = (120, 150, 190, 255)
 
 
 def tubes(starts: np.ndarray, ends: np.ndarray, radius: float, sides: int = 6) -> trimesh.Trimesh:
@@ -138,12 +146,32 @@ def scene_at(
     nodes = _placed(sphere, anchors[: topo.n_nodes], scale)
     nodes.visual.vertex_colors = np.tile([[200, 200, 200, 255]], (len(nodes.vertices), 1))
     scene.add_geometry(nodes, geom_name="nodes", transform=place)
-    if topo.n_bodies:
+    meshes = contact_meshes(results, topo, coordinates)
+    boxed = sorted(set(range(topo.n_bodies)) - {m.body for m in meshes})
+    if boxed:
         box = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
-        boxes = _placed(box, bodies, np.full(topo.n_bodies, body_size))
-        boxes.visual.vertex_colors = np.tile([[230, 140, 40, 255]], (len(boxes.vertices), 1))
+        boxes = _placed(box, bodies[boxed], np.full(len(boxed), body_size))
+        boxes.visual.vertex_colors = np.tile([BODY_COLOUR], (len(boxes.vertices), 1))
         scene.add_geometry(boxes, geom_name="bodies", transform=place)
+    _add_meshes(scene, meshes, topo, k, origin)
     return scene
+
+
+def _add_meshes(
+    scene: trimesh.Scene, meshes: list[PlacedMesh], topo: Topology, k: int, origin: np.ndarray
+) -> None:
+    """Add every contact mesh at sample ``k`` to ``scene``, its vertices about ``origin``
+    [m] (the scene's float64 translation, module notes)."""
+    place = trimesh.transformations.translation_matrix(origin)
+    fixed = 0
+    for mesh in meshes:
+        if mesh.body == FIXED:
+            name, colour, fixed = f"fixed_{fixed}", FIXED_COLOUR, fixed + 1
+        else:
+            name, colour = f"body_{topo.body_names[mesh.body]}", BODY_COLOUR
+        solid = trimesh.Trimesh(mesh.at(k) - origin, mesh.faces, process=False)
+        solid.visual.vertex_colors = np.tile([colour], (len(solid.vertices), 1))
+        scene.add_geometry(solid, geom_name=name, transform=place)
 
 
 def ply_bytes(mesh: trimesh.Trimesh) -> bytes:
@@ -200,7 +228,7 @@ def write_geometry(
         data = scene.export(file_type="glb")
     else:
         meshes = []
-        for name, geometry in scene.geometry.items():  # threads, nodes, bodies
+        for name, geometry in scene.geometry.items():  # threads, nodes, bodies, meshes
             transform, _ = scene.graph[name]  # each node is named after its geometry
             if isinstance(geometry, trimesh.Trimesh):
                 mesh = geometry.copy()
