@@ -70,6 +70,7 @@ nav:
       - MMET and throws: guide/mmet.md
       - Deployment and retrieval: guide/deployment.md
       - Webs and robots: guide/webs.md
+      - Stowed deployment: guide/stowed_deployment.md
       - The orbital environment: guide/environment.md
       - Studies: guide/studies.md
       - Results and exports: guide/exports.md

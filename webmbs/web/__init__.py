@@ -14,6 +14,8 @@ Model and analysis (pure numpy and scipy; the engine holds Exudyn):
 - :mod:`~webmbs.web.system`: :class:`WebSystem`, a web spinning on an orbit, the model
   :class:`webmbs.Simulation` runs; its integrator settings in :mod:`~webmbs.web.solvers`,
   its rigid hub in :mod:`~webmbs.web.hub`.
+- :mod:`~webmbs.web.stowed`: :class:`StowedWeb`, a web stowed at its hub and deployed by
+  spin on reeled corner tethers (a commanded length or a braked reel, :class:`ReelEndStop`).
 - :mod:`~webmbs.web.reference`: the reference web of the examples, studies and benchmarks
   (:func:`reference_web`, :func:`square_web_system` with :data:`REFERENCE_PARAMETERS`).
 - :mod:`~webmbs.web.stability`: :func:`web_stability`, the metrics and verdict of a run
@@ -42,6 +44,7 @@ from webmbs.web.reference import (
     square_web_system,
 )
 from webmbs.web.stability import OffsetWatch, WebStability, web_stability
+from webmbs.web.stowed import ReelEndStop, StowedWeb
 from webmbs.web.study import StabilityCase, StabilitySweep, explicit_solver, stability_sweep
 from webmbs.web.system import WebSystem
 from webmbs.web.topology import check_topology, graph_route, path_threads
@@ -62,8 +65,10 @@ __all__ = [
     "THREAD_KINDS",
     "EquilibriumError",
     "OffsetWatch",
+    "ReelEndStop",
     "StabilityCase",
     "StabilitySweep",
+    "StowedWeb",
     "WebEquilibrium",
     "WebMesh",
     "WebStability",
