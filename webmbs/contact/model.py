@@ -31,8 +31,10 @@ from webmbs.solver import SolverSettings
 
 #: h * omega_c above which RK44 is unstable for the contact oscillator (2.83 undamped)
 CONTACT_STABILITY = 2.5
-#: h * omega_c of the default step, and above which a run warns: pi / 0.2 = 16 steps per
-#: contact, for which RK44's contact time and restitution are within 1e-3 (docs/design)
+#: h * omega_c of the default step (a run warns above twice it): pi / 0.2 = 16 steps per
+#: contact, for which RK44's undamped contact time and restitution are within 1e-3; with
+#: damping the force jumps by d v at entry and exit, and the restitution errs by up to
+#: 4 zeta h omega_c (measured: 0.5-1.8 % at zeta = 0.1, docs/design/contact.md)
 CONTACT_STEP_FACTOR = 0.2
 
 

@@ -28,7 +28,7 @@ import numpy as np
 
 from webmbs.engine._exudyn import exu, items
 from webmbs.engine.bodies import add_rigid_bodies
-from webmbs.engine.contact import ContactRuntime, add_contact, index_contact
+from webmbs.engine.contact import ContactRuntime, add_contact, assemble, index_contact
 from webmbs.engine.environment import EnvironmentLoads
 from webmbs.engine.frame_terms import add_frame_terms
 from webmbs.engine.gravity import add_gravity, add_uniform_field, co_rotation_hook
@@ -162,7 +162,7 @@ def build(
         add_uniform_field(built, np.asarray(acceleration, dtype=float))
     if contact is not None:
         built.contact = add_contact(built, contact)
-    built.mbs.Assemble()
+    assemble(built.mbs)
     _install_laws(built, runtimes, tension_only, thread_law)
     index_contact(built)
     if runtimes:
@@ -302,7 +302,7 @@ def _install_laws(
     for runtime in runtimes:
         keep += runtime.install_laws()
     if keep:
-        mbs.Assemble()
+        assemble(mbs)
     built.ode2_index = np.array(
         [mbs.systemData.GetNodeLTGODE2(nd) for nd in built.nodes], dtype=np.int64
     ).reshape(-1, 3)

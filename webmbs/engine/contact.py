@@ -14,7 +14,10 @@ part read back (``GetSystemODE2RhsContactForces``).
 
 from __future__ import annotations
 
+import contextlib
+import io
 import math
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -111,6 +114,26 @@ def _add_triangles(gc: Any, marker: int, mesh: Any, k: float, d: float, static: 
         triangleList=mesh.faces.tolist(),
         staticTriangles=static,
     )
+
+
+#: Exudyn's note when friction meets spheres on position markers: it concerns spheres that
+#: should roll; a point mass cannot, and its sliding friction is Coulomb's to 7e-7
+#: (``webmbs validate -k contact``), so the note is dropped and every other line kept
+FRICTION_NOTE = "friction coefficients are != 0, but some sphere/circle markers"
+
+
+def assemble(mbs: Any) -> None:
+    """``mbs.Assemble()``, printing what Exudyn prints except its friction note."""
+    log = io.StringIO()
+    with contextlib.redirect_stdout(log):
+        mbs.Assemble()
+    kept = [
+        block
+        for block in log.getvalue().split("\n\n")
+        if block.strip() and FRICTION_NOTE not in block
+    ]
+    if kept:
+        sys.stdout.write("\n\n".join(kept) + "\n")
 
 
 def index_contact(built: Any) -> None:
