@@ -72,6 +72,7 @@ nav:
       - Webs and robots: guide/webs.md
       - Stowed deployment: guide/stowed_deployment.md
       - The orbital environment: guide/environment.md
+      - Contact and net capture: guide/contact.md
       - Studies: guide/studies.md
       - Results and exports: guide/exports.md
       - Command line: guide/cli.md
@@ -85,6 +86,7 @@ nav:
       - webmbs.model: api/model.md
       - webmbs.orbits: api/orbits.md
       - webmbs.environment: api/environment.md
+      - webmbs.contact: api/contact.md
       - webmbs.catalogue: api/catalogue.md
       - webmbs.results: api/results.md
       - webmbs.web: api/web.md

@@ -33,6 +33,7 @@ PUBLIC_PACKAGES = {
     "analytic",
     "catalogue",
     "cli",
+    "contact",
     "environment",
     "exports",
     "model",

@@ -129,13 +129,13 @@ class NetCapture:
         self._check_geometry()
 
     def _check_geometry(self) -> None:
-        """The folded net must start clear of the chaser, the target clear of the net."""
-        reach = self._canister_centre + 0.5 * self.canister
+        """The folded net's spheres must start clear of the target, whatever its turn."""
+        reach = self._canister_centre + 0.5 * self.canister + self.radius
         near = self.distance - 0.5 * self.target_mesh.size
         if near <= reach:
             raise InputError(
                 f"'distance' {self.distance!r} m puts the target (its near side at about "
-                f"{near:.3g} m) inside the canister (out to {reach:.3g} m)"
+                f"{near:.3g} m) within reach of the folded net's spheres (out to {reach:.3g} m)"
             )
 
     @property
