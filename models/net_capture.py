@@ -16,8 +16,14 @@ and after, the peak thread tension and contact forces. Written: the capture plot
 series of the net with the target's and the chaser's meshes, a GLB of the last frame, the
 results and a JSON summary.
 
+With ``--param drawstring=true`` a winch on the first bullet reels in a drawstring threaded
+round the net's edge (a length drive, ``NetCapture(drawstring_time=...)``) from 2.8 s,
+to a quarter of its length in 1.5 s; its per-step hook makes the run several times slower.
+
 What the model leaves out: contact between threads and between nodes (the net passes
-through itself), the canister's ejection, the threads' bending.
+through itself), the canister's ejection, the threads' bending; with friction, the couple
+of a friction force about a node's sphere (a point mass cannot spin), so angular momentum
+is kept only without friction (``webmbs validate -k capture``).
 
     python models/net_capture.py [--quick] [--out DIR]
     webmbs run models/net_capture.py [--param distance=8 --param launch_speed=5 ...] [--t-end S]
@@ -58,6 +64,10 @@ PARAMETERS = {
     "contact_stiffness": (200.0, "N/m", "node-face contact stiffness"),
     "contact_damping": (0.5, "N s/m", "node-face contact damping"),
     "friction": (0.3, "-", "Coulomb friction coefficient, net on bodies"),
+    "drawstring": (False, "-", "close the mouth with a drawstring reeled in by a corner winch"),
+    "drawstring_time": (2.8, "s", "when the winch starts"),
+    "drawstring_duration": (1.5, "s", "how long it takes to reel the drawstring in"),
+    "drawstring_fraction": (0.25, "-", "the drawstring's final length over its start"),
     "duration": (5.0, "s", "simulated time from the shot"),
     "samples": (250, "-", "stored samples over the run"),
 }
@@ -84,6 +94,9 @@ def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
         contact_stiffness=p["contact_stiffness"],
         contact_damping=p["contact_damping"],
         friction=p["friction"],
+        drawstring_time=p["drawstring_time"] if p["drawstring"] else None,
+        drawstring_duration=p["drawstring_duration"],
+        drawstring_fraction=p["drawstring_fraction"],
     )
     solver = capture.solver(p["duration"], int(p["samples"]))
     sim = wm.Simulation(capture, frame="hill", contact=capture.contact(), solver=solver)

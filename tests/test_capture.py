@@ -69,3 +69,31 @@ def test_a_short_capture_run_has_its_series():
     assert summary.largest_mouth > mouth_area(cap.scene().positions[list(cap.corners)])
     assert np.isfinite(summary.time_to_contact)  # a 9-node net's big spheres reach it
     assert summary.peak_target_force > 0.0
+
+
+def test_the_drawstring_is_a_length_drive_round_the_edge():
+    cap = NetCapture(ORBIT, divisions=3, drawstring_time=0.0, drawstring_duration=0.2)
+    chain = cap.perimeter
+    assert len(chain) == 4 * 3 and len(set(chain)) == len(chain)  # every edge node once
+    positions = cap.scene().positions
+    steps = np.linalg.norm(np.diff(positions[list(chain)], axis=0), axis=1)
+    # neighbours along the folded edge: one folded cell apart
+    assert steps == pytest.approx(np.full(len(steps), cap.canister / 3), rel=1e-12)
+    net = cap.network()
+    (drive,) = net.drives
+    assert drive.anchors == chain and drive.initial_length == pytest.approx(11 * cap.cell)
+    plain = NetCapture(ORBIT, divisions=3)
+    extra = cap.node_masses().sum() - plain.node_masses().sum()
+    # the drawstring's mass: its density times its 11 cells
+    assert extra == pytest.approx(drive.mass_per_length * 11 * cap.cell, rel=1e-12)
+    res = wm.Simulation(cap, frame="hill", solver=cap.solver(0.1, 10)).run(duration=0.1)
+    length = res["free_length_drawstring"].values
+    assert length[0] == pytest.approx(drive.initial_length)
+    # the profile's length at the samples (the drive's secant per step errs by l'' h^2 / 8,
+    # 1e-8 of it here); half-way through, the quintic is the mean of its ends
+    assert length == pytest.approx(drive.profile.length(res.time), rel=1e-7)
+    assert drive.profile.length(0.1) == pytest.approx(
+        0.5 * (1 + cap.drawstring_fraction) * length[0]
+    )
+    with pytest.raises(InputError, match="'drawstring_fraction'"):
+        NetCapture(ORBIT, drawstring_time=1.0, drawstring_fraction=1.5)

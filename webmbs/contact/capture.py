@@ -29,7 +29,8 @@ from webmbs.contact.mesh import TriangleMesh
 from webmbs.contact.model import Contact, contact_solver
 from webmbs.contact.scene import PlacedBody, Scene
 from webmbs.errors import InputError
-from webmbs.model.network import PointMassNetwork, segment_damping
+from webmbs.model.network import LengthDrive, PointMassNetwork, segment_damping
+from webmbs.model.profiles import QuinticLength
 from webmbs.orbits.orbit import Orbit
 from webmbs.solver import AXIAL_STEP_FACTOR, SolverSettings
 
@@ -72,6 +73,12 @@ class NetCapture:
         contact_stiffness: node-face stiffness [N/m].
         contact_damping: node-face damping [N s/m].
         friction: Coulomb coefficient between net and bodies [-].
+        drawstring_time: when a winch on the first corner bullet starts to reel in a
+            drawstring threaded round the net's edge [s]; None: no drawstring.
+        drawstring_duration: how long the winch takes to reel it in [s] (a quintic
+            length, :class:`~webmbs.model.profiles.QuinticLength`).
+        drawstring_fraction: the drawstring's final length over its start [-], in (0, 1).
+        drawstring_diameter: its diameter [m]; None: half the threads'.
     """
 
     orbit: Orbit
@@ -94,6 +101,10 @@ class NetCapture:
     contact_stiffness: float = 200.0
     contact_damping: float = 0.5
     friction: float = 0.3
+    drawstring_time: float | None = None
+    drawstring_duration: float = 1.0
+    drawstring_fraction: float = 0.25
+    drawstring_diameter: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.orbit, Orbit):
@@ -126,7 +137,23 @@ class NetCapture:
             )
         if self.contact_radius is not None:
             v.positive("contact_radius", self.contact_radius, "m")
+        self._check_drawstring()
         self._check_geometry()
+
+    def _check_drawstring(self) -> None:
+        if self.drawstring_time is not None:
+            v.non_negative("drawstring_time", self.drawstring_time, "s")
+        v.positive("drawstring_duration", self.drawstring_duration, "s")
+        v.in_range(
+            "drawstring_fraction",
+            self.drawstring_fraction,
+            0.0,
+            1.0,
+            low_open=True,
+            high_open=True,
+        )
+        if self.drawstring_diameter is not None:
+            v.positive("drawstring_diameter", self.drawstring_diameter, "m")
 
     def _check_geometry(self) -> None:
         """The folded net's spheres must start clear of the target, whatever its turn."""
@@ -184,7 +211,59 @@ class NetCapture:
         masses = np.zeros(self.n_side**2)
         np.add.at(masses, threads.ravel(), 0.5 * mat.density * area * self.cell)
         masses[list(self.corners)] += self.bullet_mass
+        if self.drawstring_time is not None:  # a uniform chain's lumped masses
+            chain = list(self.perimeter)
+            share = self._drawstring_density * self.cell
+            masses[chain] += share
+            masses[[chain[0], chain[-1]]] -= 0.5 * share
         return masses
+
+    @property
+    def perimeter(self) -> tuple[int, ...]:
+        """The drawstring's nodes from the winch (corner 0) round the edge, ending next to
+        it (the net's own edge thread closes the loop)."""
+        n = self.n_side
+        side0 = [j for j in range(n)]  # (0, j)
+        side1 = [i * n + n - 1 for i in range(1, n)]  # (i, n - 1)
+        side2 = [(n - 1) * n + j for j in range(n - 2, -1, -1)]  # (n - 1, j)
+        side3 = [i * n for i in range(n - 2, 0, -1)]  # (i, 0)
+        return tuple(side0 + side1 + side2 + side3)
+
+    @property
+    def _drawstring_area(self) -> float:
+        diameter = self.drawstring_diameter or 0.5 * self.thread_diameter
+        return np.pi * diameter**2 / 4.0
+
+    @property
+    def _drawstring_density(self) -> float:
+        """The drawstring's mass per length [kg/m]."""
+        return self.net_material.density * self._drawstring_area
+
+    def _drawstring(self, first_segment: int) -> tuple[LengthDrive, np.ndarray]:
+        """The drawstring's length drive (its segments numbered from ``first_segment``)
+        and its node pairs."""
+        chain = self.perimeter
+        pairs = np.column_stack([chain[:-1], chain[1:]])
+        n = len(pairs)
+        start = n * self.cell
+        t0 = float(self.drawstring_time)
+        drive = LengthDrive(
+            name="drawstring",
+            anchors=chain,
+            segments=tuple(range(first_segment, first_segment + n)),
+            gaps=(0.0,) * n,
+            mass_per_length=self._drawstring_density,
+            axial_stiffness=self.net_material.youngs_modulus * self._drawstring_area,
+            damping_ratio=self.damping_ratio,
+            stored_length=start,
+            initial_length=start,
+            initial_rate=0.0,
+            min_length=self.drawstring_fraction * start,
+            profile=QuinticLength(
+                start, self.drawstring_fraction * start, t0, t0 + self.drawstring_duration
+            ),
+        )
+        return drive, pairs
 
     def _launch(self) -> tuple[np.ndarray, np.ndarray]:
         """The folded net's node positions [m] and velocities [m/s] in the frame."""
@@ -212,6 +291,17 @@ class NetCapture:
             position=tuple(self.distance * AXIS),
             angular_velocity=self.tumble,
         )
+        rest = np.full(len(threads), self.cell)
+        areas = np.full(len(threads), area)
+        drives: tuple[LengthDrive, ...] = ()
+        if self.drawstring_time is not None:
+            drive, pairs = self._drawstring(len(threads))
+            kd = drive.stiffness(drive.initial_length)
+            threads = np.vstack([threads, pairs])
+            k = np.concatenate([k, kd])
+            rest = np.concatenate([rest, drive.rest_lengths(drive.initial_length)])
+            areas = np.concatenate([areas, np.full(len(pairs), self._drawstring_area)])
+            drives = (drive,)
         bodies = [target]
         if self.chaser_mesh is not None:
             recoil = -(masses @ velocities) / self.chaser_mass
@@ -224,14 +314,15 @@ class NetCapture:
             positions=positions,
             velocities=velocities,
             segments=threads,
-            rest_lengths=np.full(len(threads), self.cell),
+            rest_lengths=rest,
             stiffness=k,
             damping=segment_damping(
                 k, masses[threads[:, 0]], masses[threads[:, 1]], self.damping_ratio
             ),
             bodies=tuple(bodies),
-            areas=np.full(len(threads), area),
+            areas=areas,
             strengths=np.full(len(threads), mat.ultimate_strength),
+            drives=drives,
         )
 
     def frame_state(self) -> tuple[np.ndarray, np.ndarray]:

@@ -18,7 +18,7 @@ import numpy as np
 from webmbs import validators as v
 from webmbs.errors import InputError
 from webmbs.model.bodies import RigidBody
-from webmbs.model.network import BodyState, PointMassNetwork
+from webmbs.model.network import BodyState, LengthDrive, PointMassNetwork
 from webmbs.orbits.frames import OrbitalFrame
 from webmbs.orbits.orbit import Orbit
 
@@ -87,6 +87,8 @@ class Scene:
         areas: the threads' cross-sections [m^2], (s,) (NaN: unknown).
         strengths: their ultimate strengths [Pa], (s,) (NaN: unknown; a known one breaks
             an overloaded thread).
+        drives: chains of threads whose free length changes (a drawstring, reeled corner
+            tethers: :class:`~webmbs.model.network.LengthDrive`, its anchors node indices).
     """
 
     orbit: Orbit
@@ -101,6 +103,7 @@ class Scene:
     node_names: tuple[str, ...] = ()
     areas: np.ndarray | None = None
     strengths: np.ndarray | None = None
+    drives: tuple[LengthDrive, ...] = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.orbit, Orbit):
@@ -177,6 +180,7 @@ class Scene:
             mu=self.orbit.mu,
             node_names=self.node_names,
             bodies=tuple(bodies),
+            drives=tuple(self.drives),
         )
 
     def extra_outputs(self, network: PointMassNetwork, time: np.ndarray, entries: dict) -> dict:

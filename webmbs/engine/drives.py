@@ -365,6 +365,8 @@ def drive_hook(built: Any, network: PointMassNetwork):
         if built.body_frame_objects
     }
 
+    held: list[np.ndarray] = []  # the masses last written (a held length moves none)
+
     def hook(t: float) -> str | None:
         r, v = anchor_kinematics(built, network)
         for rt in built.drives:
@@ -374,6 +376,10 @@ def drive_hook(built: Any, network: PointMassNetwork):
             if reason:
                 return reason
         nodes, bodies = current_masses(built, network)
+        masses = np.concatenate([nodes, bodies])
+        if held and np.array_equal(masses, held[0]):
+            return None  # the same values again: nothing to write
+        held[:] = [masses]
         _set_masses(built, nodes, bodies, touched_nodes, touched_bodies)
         if built.frame_objects:
             _set_node_frame_terms(built, nodes, touched_nodes)
