@@ -221,6 +221,7 @@ def _study_row(
     rss_before: float,
 ) -> dict[str, Any]:
     """The keys every benchmark row has, for the study of ``many`` [s] on ``case.workers``."""
+    from webmbs.bench.contact import CONTACT_KEYS
     from webmbs.bench.environment import ENVIRONMENT_KEYS
     from webmbs.bench.runner import AFTER_STARTUP_KEYS, BASELINE, _rss_mb
     from webmbs.bench.window import WINDOW_KEYS
@@ -262,6 +263,7 @@ def _study_row(
         **dict.fromkeys(AFTER_STARTUP_KEYS),
         **dict.fromkeys(WINDOW_KEYS),
         **dict.fromkeys(ENVIRONMENT_KEYS),
+        **dict.fromkeys(CONTACT_KEYS),
     }
 
 

@@ -44,6 +44,7 @@ import numpy as np
 
 import webmbs as wm
 from webmbs import analytic, engine
+from webmbs.bench.contact import capture_rows, contact_comparison
 from webmbs.bench.cores import (
     STUDY_CASES,
     THREAD_KEYS,
@@ -100,6 +101,8 @@ class BenchCase:
     taut_build: Callable[[], Any] | None = None
     # the run's environment (webmbs.bench.environment), compared with the run without
     environment: Callable[[], Any] | None = None
+    # a contact row's run (webmbs.bench.contact.CaptureRun), compared with it without contact
+    contact: Any = None
 
     def __post_init__(self) -> None:
         if self.startup_steps and (self.steps is None or self.startup_steps % self.steps):
@@ -343,6 +346,7 @@ CASES = (
     *(_robot_case(n, explicit=False) for n in (0, 1, 4, 16)),
     *(_scaling_case(d, explicit) for explicit in (False, True) for d in (9, 31, 99)),
     *(_steady_case(d) for d in (9, 31, 99)),
+    *capture_rows(BenchCase),
 )
 
 
@@ -385,6 +389,9 @@ def run_case(case: BenchCase, repeat: int = 3) -> dict[str, Any]:
             case, sim, traj.wall_time, lambda p: _best_run(case, p, duration, repeat)[1].wall_time
         )
     )
+    out.update(
+        contact_comparison(case, sim, traj, lambda p: _best_run(case, p, duration, repeat)[1])
+    )
     out.update(dict.fromkeys(THREAD_KEYS))
     if case.compare_threads:
         out.update(thread_comparison(case, sim, duration, traj, repeat))
@@ -397,6 +404,8 @@ def _simulation(case: BenchCase) -> tuple[wm.Simulation, float, float | None]:
     A tether runs with its default solver for ``orbits``; a web with its own solver for
     ``steps`` steps, ``spins`` spin periods or ``orbits``.
     """
+    if case.contact is not None:  # a contact row: its own simulation and duration
+        return case.contact.simulation(), case.contact.duration, None
     model = case.build()
     is_web = case.spins is not None or case.steps is not None or case.steps_per_spin is not None
     if not is_web:  # a tether: default solver, orbits
@@ -452,6 +461,7 @@ def _best_run(
             tension_only=case.tension_only,
             thread_law=sim.solver.engine_thread_law,
             environment=sim.environment_forces,
+            contact=sim.contact,
         )
         build_s = time.perf_counter() - t0
         traj = engine.integrate(built, sim.solver, duration)
