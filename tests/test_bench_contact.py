@@ -54,4 +54,4 @@ def test_contact_row_keys_on_a_tiny_net():
 def test_contact_rows_are_listed_at_two_sizes():
     names = [c.name for c in bench.CASES if c.contact is not None]
     assert names == [c.name for c in capture_rows(bench.BenchCase)]
-    assert names == ["net_capture_625_nodes_0.02_s", "net_capture_169_nodes_0.02_s"]
+    assert names == ["net_capture_625_nodes_0.02_s", "net_capture_169_nodes_0.08_s"]

@@ -41,6 +41,9 @@ HEADLINE_CHECKS = (
     "env_j2_raan_rate",
     "env_drag_circular_decay",
     "env_edt_constant_current_decay",
+    "contact_drop_gravity_restitution",
+    "capture_frictionless_angular_momentum",
+    "stowed_web_spin_vs_momentum",
 )
 HEADLINE_BENCH = (
     "dumbbell_10_orbits",
@@ -48,6 +51,7 @@ HEADLINE_BENCH = (
     "mmet_spinup_0.1_orbit",
     "deploy_5_segments_1_orbit",
     "tether_100_segments_1_orbit_environment_all",
+    "net_capture_625_nodes_0.02_s",
     "web_400_nodes_1_spin",
     "web_400_nodes_4_robots_1_spin",
     "web_400_nodes_4_robots_spins_2_10",
@@ -104,7 +108,13 @@ def validation_sources(rows: list[dict]) -> str:
 
 
 def per_period(r: dict) -> str:
-    """Wall time per orbit, or per spin for a web (and after its start-up where measured)."""
+    """Wall time per orbit, or per spin for a web (and after its start-up where measured),
+    or per simulated second of a capture (against its free flight)."""
+    if r.get("ratio_vs_no_contact") is not None:
+        return (
+            f"{r['wall_per_simulated_s']:.0f} per simulated s, x{r['ratio_vs_no_contact']:.2f} "
+            "the net in free flight"
+        )
     per_spin = r.get("wall_per_spin_s")
     per = f"{r['wall_per_orbit_s']:.4f}" if per_spin is None else f"{per_spin:.1f} per spin"
     if r.get("wall_per_spin_after_startup_s") is not None:

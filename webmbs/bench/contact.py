@@ -139,9 +139,10 @@ def contact_comparison(
 
 
 #: (divisions, simulated seconds, repeats): the issue's 25 x 25 net (625 nodes), the best of
-#: 2 runs with and without contact (about 40 s), and a 13 x 13 one, the best of the bench's
-#: ``--repeat`` (3 by default, about 15 s: a 1.6 s run is easily disturbed)
-CAPTURE_SIZES = ((24, 0.02, 2), (12, 0.02, None))
+#: 2 runs with and without contact (about 40 s), and a 13 x 13 one over 0.08 s, the best of
+#: the bench's ``--repeat`` (3 by default, about 50 s: over 0.02 s its 1.9 s windows were
+#: disturbed enough to time the free flight slower than the contact)
+CAPTURE_SIZES = ((24, 0.02, 2), (12, 0.08, None))
 
 
 def capture_rows(case_type: Callable[..., Any]) -> tuple[Any, ...]:
