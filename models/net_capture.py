@@ -71,7 +71,7 @@ PARAMETERS = {
     "duration": (5.0, "s", "simulated time from the shot"),
     "samples": (250, "-", "stored samples over the run"),
 }
-QUICK = ["divisions=4", "distance=4", "duration=2.5", "samples=100"]
+QUICK = ["divisions=4", "distance=4", "duration=1.5", "samples=60"]
 
 
 def build(p: Mapping[str, Any]) -> tuple[wm.Simulation, float]:
