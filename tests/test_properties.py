@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import webmbs as wm
@@ -386,6 +386,8 @@ SYSTEM_NUMBERS = {
         lambda k: st.tuples(st.just(k), SYSTEM_NUMBERS[k])
     )
 )
+# found on CI: a 7944 km tether at rest in LVLH blamed 'psi_rate' 0 for its stretch
+@example(("length", 7943937.0))
 def test_tether_network_builds_or_names_the_argument(case):
     """The whole chain: record, then network; a spin or length the model cannot start from
     is refused naming the argument the user gave, never an internal name."""

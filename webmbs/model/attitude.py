@@ -185,13 +185,18 @@ def check_start_strain(
     mu: float,
 ) -> None:
     """Refuse a start the line cannot hold (strain beyond :data:`MAX_START_STRAIN`): naming
-    ``length`` if the gravity gradient alone stretches it so, else ``psi_rate`` with the
-    range of rates it can carry from this attitude."""
+    ``length`` if it cannot even hang at rest in LVLH (the gravity gradient and the frame's
+    own turn stretch it so), else ``psi_rate`` with the range of rates it can carry from
+    this attitude."""
     if start_strain(masses, rest, k, line.axial_rate_sq) <= MAX_START_STRAIN:
         return
     radius = float(np.linalg.norm(line.com_position))
     gradient = mu / radius**3 * (3.0 * float(line.direction[0]) ** 2 - 1.0)
-    if start_strain(masses, rest, k, max(gradient, 0.0)) > MAX_START_STRAIN:
+    r, vel = line.com_position, line.com_velocity
+    frame_rate = float(np.linalg.norm(np.cross(r, vel))) / float(r @ r)
+    # at rest in LVLH the line still turns with it: |du/dt|^2 = frame_rate^2 (1 - u_z^2)
+    hanging = gradient + frame_rate**2 * (1.0 - float(line.direction[2]) ** 2)
+    if start_strain(masses, rest, k, max(hanging, 0.0)) > MAX_START_STRAIN:
         raise v_error(
             f"'length' {length!r} m is too long for this tether to hang in the gravity "
             f"gradient: the quasi-static tension would stretch it by more than "
@@ -201,8 +206,6 @@ def check_start_strain(
     top = math.sqrt(max(_largest_rate_sq(masses, rest, k, highest) - gradient, 0.0))
     top = math.sqrt(max(top * top - attitude.alpha_rate * attitude.alpha_rate, 0.0))
     top /= math.cos(attitude.alpha)
-    r, vel = line.com_position, line.com_velocity
-    frame_rate = float(np.linalg.norm(np.cross(r, vel))) / float(r @ r)
     raise v_error(
         f"'psi_rate' {attitude.psi_rate!r} rad/s (alpha_rate {attitude.alpha_rate!r} rad/s) "
         f"spins the tether too fast to start: its quasi-static tension would stretch it by "
