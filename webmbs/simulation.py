@@ -148,7 +148,9 @@ class Simulation:
 
     def _check_contact(self, contact: Any, frame: str, default_solver: bool) -> Contact | None:
         """``contact`` checked against the model and frame; the default solver made fit
-        for it (:func:`webmbs.contact.model.contact_solver`)."""
+        for it (:func:`webmbs.contact.model.contact_solver`); sets ``contact_frequency``,
+        the highest contact frequency [rad/s] (None without contact)."""
+        self.contact_frequency: float | None = None
         if contact is None:
             return None
         if not isinstance(contact, Contact):
@@ -158,10 +160,10 @@ class Simulation:
                 "contact needs coordinates near the bodies: frame 'orbital' or 'hill' (got "
                 "'inertial', whose coordinates are the orbit's radius)"
             )
-        omega = contact.frequency(self.network)
+        self.contact_frequency = contact.frequency(self.network)
         if default_solver:
-            self.solver = contact_solver(self.solver, omega)
-        check_contact_step(self.solver, omega)
+            self.solver = contact_solver(self.solver, self.contact_frequency)
+        check_contact_step(self.solver, self.contact_frequency)
         return contact
 
     @property
@@ -280,7 +282,7 @@ class Simulation:
         found = check_step(self.solver, self.time_scales)
         found += check_robot_speeds(self.solver, self.network)
         if self.contact is not None:
-            found += check_contact_step(self.solver, self.contact.frequency(self.network))
+            found += check_contact_step(self.solver, self.contact_frequency)
         for cut in self.network.cuts:
             if cut.time is not None and cut.time > duration:
                 found.append(

@@ -207,9 +207,8 @@ class NetCapture:
         """Every node's mass: half of each of its threads', the corners plus a bullet [kg]."""
         mat = self.net_material
         threads = self._grid[1]
-        area = np.pi * self.thread_diameter**2 / 4.0
         masses = np.zeros(self.n_side**2)
-        np.add.at(masses, threads.ravel(), 0.5 * mat.density * area * self.cell)
+        np.add.at(masses, threads.ravel(), 0.5 * mat.density * self._thread_area * self.cell)
         masses[list(self.corners)] += self.bullet_mass
         if self.drawstring_time is not None:  # a uniform chain's lumped masses
             chain = list(self.perimeter)
@@ -228,6 +227,11 @@ class NetCapture:
         side2 = [(n - 1) * n + j for j in range(n - 2, -1, -1)]  # (n - 1, j)
         side3 = [i * n for i in range(n - 2, 0, -1)]  # (i, 0)
         return tuple(side0 + side1 + side2 + side3)
+
+    @property
+    def _thread_area(self) -> float:
+        """A thread's cross-section [m^2]."""
+        return np.pi * self.thread_diameter**2 / 4.0
 
     @property
     def _drawstring_area(self) -> float:
@@ -279,12 +283,17 @@ class NetCapture:
         return positions, velocities
 
     def scene(self) -> Scene:
-        """The scene at the shot: net, bullets, target, and the recoiling chaser."""
+        """The scene at the shot: net, bullets, target, and the recoiling chaser (built
+        once: the network, the frame and the outputs all read it)."""
+        return self._scene
+
+    @cached_property
+    def _scene(self) -> Scene:
         mat = self.net_material
         positions, velocities = self._launch()
         masses = self.node_masses()
         threads = self._grid[1]
-        area = np.pi * self.thread_diameter**2 / 4.0
+        area = self._thread_area
         k = np.full(len(threads), mat.youngs_modulus * area / self.cell)
         target = PlacedBody(
             self.target_mesh.body(self.target_mass, "target"),
